@@ -1,4 +1,4 @@
-/* Table, JSON and SVG forms of `daybake bench` results (see bench_report.h). */
+/* Table, JSON, SVG and PNG forms of `daybake bench` results (see bench_report.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -6,6 +6,7 @@
 #include "cli/bench_report.h"
 #include "daybake/trace.h"
 #include "core/internal.h"
+#include "encode/oiio_draw.h"
 
 void bench_report_init(bench_report *rep, const char *map, int width, int height, double dx, double dy,
                        int threads, int ref_subset, int ref_rows, int ref_step) {
@@ -117,10 +118,28 @@ static const char *bench_colour(const char *label) {
   return "#8c564b";
 }
 
+/* The scatter is laid out once (bench_plot_paint) and drawn through a painter, so the SVG and
+ * the PNG show the same axes, ticks, labels and points. Coordinates are pixels from the top
+ * left; text sits on its baseline at (x, y); colours are "#rrggbb". */
+typedef enum plot_anchor { PLOT_START, PLOT_MIDDLE, PLOT_END } plot_anchor;
+typedef struct plot_painter {
+  void *ctx;
+  void (*line)(void *ctx, double x0, double y0, double x1, double y1, const char *colour);
+  void (*frame)(void *ctx, double x, double y, double w, double h, const char *colour);
+  /* vertical: turned 90 degrees counter-clockwise about (x, y), reading upwards */
+  void (*text)(void *ctx, double x, double y, int size, plot_anchor anchor, int vertical,
+               const char *colour, const char *text);
+  /* tip: what the point is (a tooltip where the format has them) */
+  void (*marker)(void *ctx, double cx, double cy, double r, const char *colour, const char *tip);
+} plot_painter;
+
+enum { PLOT_W = 860, PLOT_H = 560 };
+
 /* Scatter: disagreement % (x, log) against time per frame (y, log). Zero errors sit on a
  * marked floor line so that exact methods still show. */
-daybake_status bench_report_svg(const bench_report *rep, const char *path, daybake_error *err) {
-  const double W = 860, H = 560, L = 80, R = 200, T = 40, B = 60;
+static void bench_plot_paint(const bench_report *rep, const plot_painter *p) {
+  const double W = PLOT_W, H = PLOT_H, L = 80, R = 200, T = 40, B = 60;
+  const char *ink = "#000000", *grid = "#dddddd";
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (int i = 0; i < rep->n; i++) {
     const bench_result *r = &rep->r[i];
@@ -129,35 +148,35 @@ daybake_status bench_report_svg(const bench_report *rep, const char *path, dayba
   }
   if (!(xmin < INFINITY)) { xmin = 1e-3; xmax = 1; }
   if (!(ymin < INFINITY)) { ymin = 1; ymax = 10; }
-  double floor_x = xmin / 10;
-  double lx0 = floor(log10(floor_x)), lx1 = ceil(log10(xmax * 1.01));
+  /* the floor is the grid line a decade or more below the smallest error, labelled "0 (exact)" */
+  double lx0 = floor(log10(xmin / 10)), lx1 = ceil(log10(xmax * 1.01));
+  double floor_x = pow(10, lx0);
   double ly0 = floor(log10(ymin)), ly1 = ceil(log10(ymax * 1.01));
   if (lx1 <= lx0) lx1 = lx0 + 1;
   if (ly1 <= ly0) ly1 = ly0 + 1;
-  db_buf b = {0};
-  db_buf_printf(&b, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n", W, H, W, H);
-  db_buf_puts(&b, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
-  db_buf_puts(&b, "<text x=\"20\" y=\"24\" font-family=\"sans-serif\" font-size=\"14\">daybake bench: ");
-  for (const char *p = rep->map; *p; p++) {
-    if (*p == '<') db_buf_puts(&b, "&lt;"); else if (*p == '&') db_buf_puts(&b, "&amp;"); else if (*p == '>') db_buf_puts(&b, "&gt;");
-    else db_buf_printf(&b, "%c", *p);
-  }
-  db_buf_printf(&b, " %dx%d, %d threads</text>\n", rep->width, rep->height, rep->threads);
   double pw = W - L - R, ph = H - T - B;
-  db_buf_printf(&b, "<rect x=\"%.0f\" y=\"%.0f\" width=\"%.0f\" height=\"%.0f\" fill=\"none\" stroke=\"black\"/>\n", L, T, pw, ph);
+  char text[700];
+
+  snprintf(text, sizeof text, "daybake bench: %s %dx%d, %d threads", rep->map, rep->width, rep->height, rep->threads);
+  p->text(p->ctx, 20, 24, 14, PLOT_START, 0, ink, text);
   for (double e = lx0; e <= lx1 + 1e-9; e += 1) {
     double x = L + (e - lx0) / (lx1 - lx0) * pw;
-    db_buf_printf(&b, "<line x1=\"%.1f\" y1=\"%.0f\" x2=\"%.1f\" y2=\"%.0f\" stroke=\"#ddd\"/>\n", x, T, x, T + ph);
-    if (e == lx0) db_buf_printf(&b, "<text x=\"%.1f\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"11\" text-anchor=\"middle\">0 (exact)</text>\n", x, T + ph + 16);
-    else db_buf_printf(&b, "<text x=\"%.1f\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"11\" text-anchor=\"middle\">%g</text>\n", x, T + ph + 16, pow(10, e));
+    p->line(p->ctx, x, T, x, T + ph, grid);
+    if (e == lx0) snprintf(text, sizeof text, "0 (exact)");
+    else snprintf(text, sizeof text, "%g", pow(10, e));
+    p->text(p->ctx, x, T + ph + 16, 11, PLOT_MIDDLE, 0, ink, text);
   }
   for (double e = ly0; e <= ly1 + 1e-9; e += 1) {
     double y = T + ph - (e - ly0) / (ly1 - ly0) * ph;
-    db_buf_printf(&b, "<line x1=\"%.0f\" y1=\"%.1f\" x2=\"%.0f\" y2=\"%.1f\" stroke=\"#ddd\"/>\n", L, y, L + pw, y);
-    db_buf_printf(&b, "<text x=\"%.0f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"11\" text-anchor=\"end\">%g</text>\n", L - 6, y + 4, pow(10, e));
+    p->line(p->ctx, L, y, L + pw, y, grid);
+    snprintf(text, sizeof text, "%g", pow(10, e));
+    p->text(p->ctx, L - 6, y + 4, 11, PLOT_END, 0, ink, text);
   }
-  db_buf_printf(&b, "<text x=\"%.0f\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"12\" text-anchor=\"middle\">shadow disagreement with reference, %% of sun-facing samples (log)</text>\n", L + pw / 2, H - 18);
-  db_buf_printf(&b, "<text x=\"18\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"12\" text-anchor=\"middle\" transform=\"rotate(-90 18 %.0f)\">time per frame, ms (log)</text>\n", T + ph / 2, T + ph / 2);
+  /* after the grid, whose outermost lines lie on it */
+  p->frame(p->ctx, L, T, pw, ph, ink);
+  p->text(p->ctx, L + pw / 2, H - 18, 12, PLOT_MIDDLE, 0, ink,
+          "shadow disagreement with reference, % of sun-facing samples (log)");
+  p->text(p->ctx, 18, T + ph / 2, 12, PLOT_MIDDLE, 1, ink, "time per frame, ms (log)");
   for (int i = 0; i < rep->n; i++) {
     const bench_result *r = &rep->r[i];
     if (!(r->seconds > 0)) continue;
@@ -165,22 +184,119 @@ daybake_status bench_report_svg(const bench_report *rep, const char *path, dayba
     double x = L + (log10(xv) - lx0) / (lx1 - lx0) * pw;
     double y = T + ph - (log10(r->seconds * 1e3) - ly0) / (ly1 - ly0) * ph;
     const char *c = bench_colour(r->method);
-    db_buf_printf(&b, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"%s\"><title>%s", x, y, c, r->method);
-    if (!r->day) db_buf_printf(&b, " az %g el %g", r->az, r->el);
-    db_buf_printf(&b, ": %.4f%%, %.2f ms</title></circle>\n", r->disagree_pct, r->seconds * 1e3);
-    if (r->day) db_buf_printf(&b, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"9\" fill=\"%s\">%s</text>\n", x + 6, y - 4, c, r->method);
-    else db_buf_printf(&b, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"9\" fill=\"%s\">%s %g/%g</text>\n", x + 6, y - 4, c, r->method, r->az, r->el);
+    char label[128];
+    if (r->day) snprintf(label, sizeof label, "%s", r->method);
+    else snprintf(label, sizeof label, "%s %g/%g", r->method, r->az, r->el);
+    if (r->day) snprintf(text, sizeof text, "%s: %.4f%%, %.2f ms", r->method, r->disagree_pct, r->seconds * 1e3);
+    else snprintf(text, sizeof text, "%s az %g el %g: %.4f%%, %.2f ms", r->method, r->az, r->el,
+                  r->disagree_pct, r->seconds * 1e3);
+    p->marker(p->ctx, x, y, 4, c, text);
+    p->text(p->ctx, x + 6, y - 4, 9, PLOT_START, 0, c, label);
   }
   for (int i = 0; i < DAYBAKE_METHOD_COUNT; i++) {
     double y = T + 14 + i * 18;
     const char *name = daybake_method_name((daybake_method)i);
-    db_buf_printf(&b, "<circle cx=\"%.0f\" cy=\"%.0f\" r=\"5\" fill=\"%s\"/><text x=\"%.0f\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"12\">%s</text>\n",
-                  L + pw + 20, y, bench_colour(name), L + pw + 30, y + 4, name);
+    p->marker(p->ctx, L + pw + 20, y, 5, bench_colour(name), NULL);
+    p->text(p->ctx, L + pw + 30, y + 4, 12, PLOT_START, 0, ink, name);
   }
+}
+
+static void svg_escaped(db_buf *b, const char *s) {
+  for (; *s; s++) {
+    if (*s == '<') db_buf_puts(b, "&lt;");
+    else if (*s == '&') db_buf_puts(b, "&amp;");
+    else if (*s == '>') db_buf_puts(b, "&gt;");
+    else if (*s == '"') db_buf_puts(b, "&quot;");
+    else db_buf_printf(b, "%c", *s);
+  }
+}
+
+static void svg_line(void *ctx, double x0, double y0, double x1, double y1, const char *colour) {
+  db_buf_printf(ctx, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n", x0, y0, x1, y1, colour);
+}
+
+static void svg_frame(void *ctx, double x, double y, double w, double h, const char *colour) {
+  db_buf_printf(ctx, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"%s\"/>\n",
+                x, y, w, h, colour);
+}
+
+static void svg_text(void *ctx, double x, double y, int size, plot_anchor anchor, int vertical,
+                     const char *colour, const char *text) {
+  static const char *const anchors[] = {"start", "middle", "end"};
+  db_buf_printf(ctx, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"%d\" fill=\"%s\"", x, y,
+                size, colour);
+  if (anchor != PLOT_START) db_buf_printf(ctx, " text-anchor=\"%s\"", anchors[anchor]);
+  if (vertical) db_buf_printf(ctx, " transform=\"rotate(-90 %.1f %.1f)\"", x, y);
+  db_buf_puts(ctx, ">");
+  svg_escaped(ctx, text);
+  db_buf_puts(ctx, "</text>\n");
+}
+
+static void svg_marker(void *ctx, double cx, double cy, double r, const char *colour, const char *tip) {
+  db_buf_printf(ctx, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%g\" fill=\"%s\"", cx, cy, r, colour);
+  if (!tip) { db_buf_puts(ctx, "/>\n"); return; }
+  db_buf_puts(ctx, "><title>");
+  svg_escaped(ctx, tip);
+  db_buf_puts(ctx, "</title></circle>\n");
+}
+
+daybake_status bench_report_svg(const bench_report *rep, const char *path, daybake_error *err) {
+  db_buf b = {0};
+  db_buf_printf(&b, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n",
+                PLOT_W, PLOT_H, PLOT_W, PLOT_H);
+  db_buf_puts(&b, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+  plot_painter p = {&b, svg_line, svg_frame, svg_text, svg_marker};
+  bench_plot_paint(rep, &p);
   db_buf_puts(&b, "</svg>\n");
   if (b.failed) { db_buf_free(&b); return db_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building SVG", path); }
   daybake_status s = db_write_file_atomic(path, b.data, b.len, err);
   db_buf_free(&b);
+  return s;
+}
+
+/* The PNG painter: the first text that fails (a missing font) is kept and reported. */
+typedef struct png_painter { db_canvas *canvas; daybake_status status; daybake_error *err; } png_painter;
+
+static db_rgb png_colour(const char *hex) {
+  unsigned v = (unsigned)strtoul(hex + 1, NULL, 16);
+  return (db_rgb){(float)((v >> 16) & 255) / 255.0f, (float)((v >> 8) & 255) / 255.0f, (float)(v & 255) / 255.0f};
+}
+
+static int png_px(double v) { return (int)lround(v); }
+
+static void png_line(void *ctx, double x0, double y0, double x1, double y1, const char *colour) {
+  png_painter *p = ctx;
+  db_canvas_line(p->canvas, png_px(x0), png_px(y0), png_px(x1), png_px(y1), png_colour(colour));
+}
+
+static void png_frame(void *ctx, double x, double y, double w, double h, const char *colour) {
+  png_painter *p = ctx;
+  db_canvas_box(p->canvas, png_px(x), png_px(y), png_px(x + w), png_px(y + h), png_colour(colour), 0);
+}
+
+static void png_text(void *ctx, double x, double y, int size, plot_anchor anchor, int vertical,
+                     const char *colour, const char *text) {
+  png_painter *p = ctx;
+  if (p->status != DAYBAKE_OK) return;
+  db_text_align align = anchor == PLOT_MIDDLE ? DB_TEXT_CENTER : anchor == PLOT_END ? DB_TEXT_RIGHT : DB_TEXT_LEFT;
+  p->status = db_canvas_text(p->canvas, png_px(x), png_px(y), text, size, png_colour(colour), align, vertical, p->err);
+}
+
+static void png_marker(void *ctx, double cx, double cy, double r, const char *colour, const char *tip) {
+  png_painter *p = ctx;
+  db_canvas_disc(p->canvas, cx, cy, r, png_colour(colour));
+}
+
+daybake_status bench_report_png(const bench_report *rep, const char *path, daybake_error *err) {
+  daybake_error local = {0};
+  if (!err) err = &local;
+  db_canvas *canvas = db_canvas_create(PLOT_W, PLOT_H, (db_rgb){1, 1, 1}, err);
+  if (!canvas) return db_fail_prefix(err, "%s: ", path);
+  png_painter pp = {canvas, DAYBAKE_OK, err};
+  plot_painter p = {&pp, png_line, png_frame, png_text, png_marker};
+  bench_plot_paint(rep, &p);
+  daybake_status s = pp.status != DAYBAKE_OK ? db_fail_prefix(err, "%s: ", path) : db_canvas_write(canvas, path, err);
+  db_canvas_free(canvas);
   return s;
 }
 

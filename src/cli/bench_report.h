@@ -1,5 +1,6 @@
 /* Results of `daybake bench` (cmd_bench.c): collected rows, ratios to reference and seed, and
- * their table, JSON and SVG scatter (error vs time per frame) forms. */
+ * their table, JSON, and scatter plot (error vs time per frame) forms: SVG, and PNG drawn through
+ * OpenImageIO with the same layout. */
 #ifndef DAYBAKE_CLI_BENCH_REPORT_H
 #define DAYBAKE_CLI_BENCH_REPORT_H
 
@@ -34,6 +35,10 @@ void bench_report_ratios(bench_report *rep);
 void bench_report_print(const bench_report *rep, FILE *f);
 daybake_status bench_report_json(const bench_report *rep, const char *path, daybake_error *err);
 daybake_status bench_report_svg(const bench_report *rep, const char *path, daybake_error *err);
+/* The same plot as bench_report_svg, 860x560 8-bit RGB in DejaVu Sans, written atomically
+ * (path.tmp renamed). Fails, naming path, when the font is missing (Debian: fonts-dejavu-core)
+ * or the file cannot be written. The same report gives the same bytes. */
+daybake_status bench_report_png(const bench_report *rep, const char *path, daybake_error *err);
 void bench_report_free(bench_report *rep);
 
 #endif

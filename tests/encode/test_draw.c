@@ -50,18 +50,6 @@ static inkbox ink_in(const readback *r, int x0, int y0, int x1, int y1) {
   return b;
 }
 
-static unsigned char *slurp(const char *path, size_t *n) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long len = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  unsigned char *d = malloc(len > 0 ? (size_t)len : 1);
-  *n = d ? fread(d, 1, (size_t)len, f) : 0;
-  fclose(f);
-  return d;
-}
-
 static int exists(const char *path) { struct stat st; return stat(path, &st) == 0; }
 
 static const db_rgb white = {1, 1, 1}, black = {0, 0, 0}, red = {1, 0, 0}, blue = {0, 0, 1}, green = {0, 1, 0};
@@ -99,12 +87,13 @@ int main(void) {
   draw(c, &err);
   CHECK_OK(db_canvas_write(c, b, &err), &err);
 
-  size_t na = 0, nb = 0;
-  unsigned char *da = slurp(a, &na), *dbytes = slurp(b, &nb);
-  CHECK(da && dbytes && na > 100 && na == nb && memcmp(da, dbytes, na) == 0);
-  CHECK(na > 8 && memcmp(da, "\x89PNG\r\n\x1a\n", 8) == 0);
-  free(da);
-  free(dbytes);
+  char cmd[4600];
+  snprintf(cmd, sizeof cmd, "cmp -s '%s' '%s'", a, b);
+  CHECK(system(cmd) == 0);
+  FILE *f = fopen(a, "rb");
+  unsigned char sig[8] = {0};
+  CHECK(f && fread(sig, 1, 8, f) == 8 && memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0);
+  if (f) fclose(f);
   char tmp[2400];
   snprintf(tmp, sizeof tmp, "%s.tmp", a);
   CHECK(!exists(tmp));
