@@ -1,4 +1,5 @@
 /* Table, JSON, SVG and PNG forms of `daybake bench` results (see bench_report.h). */
+#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -298,6 +299,25 @@ daybake_status bench_report_png(const bench_report *rep, const char *path, dayba
   daybake_status s = pp.status != DAYBAKE_OK ? db_fail_prefix(err, "%s: ", path) : db_canvas_write(canvas, path, err);
   db_canvas_free(canvas);
   return s;
+}
+
+/* The plot format a path names by its extension, in any letter case: 's' (.svg), 'p' (.png), or 0. */
+static int bench_plot_kind(const char *path) {
+  const char *dot = strrchr(path, '.');
+  if (!dot || strlen(dot) != 4) return 0;
+  char ext[5] = {0};
+  for (int i = 0; i < 4; i++) ext[i] = (char)tolower((unsigned char)dot[i]);
+  return strcmp(ext, ".svg") == 0 ? 's' : strcmp(ext, ".png") == 0 ? 'p' : 0;
+}
+
+int bench_report_plot_path_ok(const char *path) { return bench_plot_kind(path) != 0; }
+
+daybake_status bench_report_plot(const bench_report *rep, const char *path, daybake_error *err) {
+  switch (bench_plot_kind(path)) {
+  case 's': return bench_report_svg(rep, path, err);
+  case 'p': return bench_report_png(rep, path, err);
+  }
+  return db_fail(err, DAYBAKE_E_INVALID, "%s: the plot is written as .svg or .png", path);
 }
 
 void bench_report_free(bench_report *rep) {

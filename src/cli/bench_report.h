@@ -39,6 +39,11 @@ daybake_status bench_report_svg(const bench_report *rep, const char *path, dayba
  * (path.tmp renamed). Fails, naming path, when the font is missing (Debian: fonts-dejavu-core)
  * or the file cannot be written. The same report gives the same bytes. */
 daybake_status bench_report_png(const bench_report *rep, const char *path, daybake_error *err);
+/* 1 when path ends in .svg or .png (any letter case): what --plot accepts. */
+int bench_report_plot_path_ok(const char *path);
+/* bench_report_svg or bench_report_png by path's extension; any other is DAYBAKE_E_INVALID,
+ * naming path. */
+daybake_status bench_report_plot(const bench_report *rep, const char *path, daybake_error *err);
 void bench_report_free(bench_report *rep);
 
 #endif

@@ -92,8 +92,8 @@ int main(void) {
   snprintf(png2, sizeof png2, "%s/again.png", dir);
   snprintf(svg, sizeof svg, "%s/plot.svg", dir);
   CHECK_OK(bench_report_png(&rep, png, &err), &err);
-  CHECK_OK(bench_report_png(&rep, png2, &err), &err);
-  CHECK_OK(bench_report_svg(&rep, svg, &err), &err);
+  CHECK_OK(bench_report_plot(&rep, png2, &err), &err); /* by extension, as --plot does */
+  CHECK_OK(bench_report_plot(&rep, svg, &err), &err);
 
   /* determinism: the same report, the same bytes; another report, other bytes */
   char cmd[4600];
@@ -152,6 +152,19 @@ int main(void) {
   struct stat st;
   CHECK(stat(bad, &st) != 0 && stat(bad_tmp, &st) != 0);
   CHECK(bench_report_png(&rep, bad, NULL) == DAYBAKE_E_IO);
+
+  /* --plot's formats by extension, any letter case; another extension writes nothing */
+  CHECK(bench_report_plot_path_ok("a/b.SVG") && bench_report_plot_path_ok("b.Png"));
+  CHECK(!bench_report_plot_path_ok("b.jpg") && !bench_report_plot_path_ok("png") &&
+        !bench_report_plot_path_ok("b.pngx") && !bench_report_plot_path_ok(""));
+  snprintf(png2, sizeof png2, "%s/UPPER.PNG", dir);
+  CHECK_OK(bench_report_plot(&rep, png2, &err), &err);
+  CHECK(stat(png2, &st) == 0);
+  snprintf(bad, sizeof bad, "%s/plot.jpg", dir);
+  err = (daybake_error){0};
+  CHECK(bench_report_plot(&rep, bad, &err) == DAYBAKE_E_INVALID);
+  CHECK_MSG(strstr(err.message, bad) != NULL, "%s", err.message);
+  CHECK(stat(bad, &st) != 0);
 
   bench_report_free(&rep);
   return test_done();
