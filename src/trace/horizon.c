@@ -33,9 +33,16 @@
 #include "trace/horizon_plan.h"
 #include "trace/sweep_geom.h"
 
-/* Steps next to the sample tested exactly (the patch rising above the ray in the first cell). */
+/* Steps next to the sample tested exactly; the hull holds only points at least this far ahead
+ * (the lines' errors are largest next to the sample, where a line beside the ray sees other
+ * terrain at a steep angle). Measured on the Mont Blanc DEM, see the file comment. */
 #ifndef HORIZON_NEAR_STEPS
-#define HORIZON_NEAR_STEPS 1
+#define HORIZON_NEAR_STEPS 2
+#endif
+/* Lines per cell across the minor axis: a sample mixes two lines at most 1/HORIZON_SUBLINES
+ * cell away from its own ray. */
+#ifndef HORIZON_SUBLINES
+#define HORIZON_SUBLINES 2
 #endif
 
 typedef struct horizon_state {
@@ -52,6 +59,13 @@ static inline uint16_t horizon_quantise(double deg) {
   return (uint16_t)(q + 0.5);
 }
 static inline double horizon_dequantise(uint16_t q) { return (double)q * (180.0 / 65535.0) - 90.0; }
+
+/* sweep_height with the in-map case first (the hull and near-field loops read several heights per
+ * step; the edge modes only matter at the border). */
+static inline double horizon_height(const sweep_geom *g, int m, int n) {
+  if ((unsigned)m < (unsigned)g->nm && (unsigned)n < (unsigned)g->nn) return (double)g->h[(ptrdiff_t)m * g->sm + (ptrdiff_t)n * g->sn];
+  return sweep_height(g, m, n);
+}
 
 /* Exact horizon slope over the first `steps` steps of the ray of sample (m, n): max over u of
  * (patch(u) - ref) / (u L). On a piece, f(u) = c0 + c1 u + c2 u^2 and f/u is extremal at the ends
@@ -71,18 +85,23 @@ static double horizon_near(const sweep_geom *g, int m, int n, double ref, int st
     for (int q = 0; q + 1 < nu; q++) {
       double ua = us[q], ub = us[q + 1], mid = 0.5 * (ua + ub);
       int m0 = (int)sweep_floor(m + sa * mid), n0 = (int)sweep_floor(n + t * mid);
-      double h00 = sweep_height(g, m0, n0), h10 = sweep_height(g, m0 + 1, n0);
+      double h00 = horizon_height(g, m0, n0), h10 = horizon_height(g, m0 + 1, n0);
       double h01, h11;
       if (t == 0) { h01 = h00; h11 = h10; }
-      else { h01 = sweep_height(g, m0, n0 + 1); h11 = sweep_height(g, m0 + 1, n0 + 1); }
+      else { h01 = horizon_height(g, m0, n0 + 1); h11 = horizon_height(g, m0 + 1, n0 + 1); }
       if (isnan(h00) || isnan(h10) || isnan(h01) || isnan(h11)) return best; /* off the map or a hole */
       double a0 = (double)(m - m0), b0 = (double)(n - n0);
       double A = h10 - h00, B = h01 - h00, G = h00 - h10 - h01 + h11;
       double c0 = (h00 - ref) + A * a0 + B * b0 + G * a0 * b0;
       double c1 = A * sa + B * t + G * (a0 * t + b0 * sa);
       double c2 = G * sa * t;
+      /* At the sample itself (u -> 0+, c0 = 0) f/u tends to c1, the patch's slope along the ray:
+       * a patch rising faster than the ray right at the start shadows the sample (DESIGN.md). */
+      if (ua == 0 && c1 / g->step_m > best) best = c1 / g->step_m;
       double cand[3] = { ua, ub, -1 };
-      if (c2 != 0 && c0 / c2 > 0) cand[2] = sqrt(c0 / c2);
+      /* f/u = c0/u + c1 + c2 u has an interior maximum only where it is concave (c0 < 0, c2 < 0);
+       * with c0 > 0 the stationary point is a minimum. */
+      if (c0 < 0 && c2 < 0) cand[2] = sqrt(c0 / c2);
       for (int c = 0; c < 3; c++) {
         double u = cand[c];
         if (!(u > 0) || u < ua || u > ub) continue;
@@ -95,33 +114,50 @@ static double horizon_near(const sweep_geom *g, int m, int n, double ref, int st
 }
 
 /* Horizon slope (tan of the horizon angle; -INFINITY where nothing rises ahead) of every sample
- * for one azimuth. */
-daybake_status horizon_map(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg, float *tan_out,
-                           daybake_error *err) {
+ * for one azimuth, with `sub` lines per cell across the minor axis and the first `near` steps
+ * tested exactly (the hull then holds only points at least `near` steps ahead). */
+/* Tangent-point slots for either line frame (x- or y-major) of a width x height map. */
+static size_t horizon_slots(int width, int height, int sub) {
+  size_t w = (size_t)width, h = (size_t)height;
+  size_t a = w * ((size_t)sub * (h - 1) + 2), b = h * ((size_t)sub * (w - 1) + 2);
+  return a > b ? a : b;
+}
+
+static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg,
+                                        int sub, int near, float *work, float *tan_out, daybake_error *err) {
   trace_sun sun;
   trace_sun_init(&sun, azimuth_deg, 10.0);
   sweep_geom g;
   sweep_geom_init(&g, hm, edge, sun.east, sun.south, 0.0, 0.0);
+  /* A diagonal in cells gives t = 1 - 1e-16: snapped, so that the lines pass exactly through
+   * the samples there instead of weighting a line one cell aside by 1e-13. */
+  if (fabs(fabs(g.t) - 1.0) < 1e-12) g.t = g.t > 0 ? 1.0 : -1.0;
   /* Clamp and wrap: the lines start one map length beyond the sun-side edge (wrap: the
    * previous period), so terrain up to that far counts. */
   const int ext = edge == DAYBAKE_EDGE_OPEN ? 0 : g.nm;
   const int nm = g.nm, nn = g.nn;
   const double t = g.t, L = g.step_m;
+  const double St = (double)sub * t; /* line offsets (in 1/sub cells) per major step */
   const int sa = g.sa;
-  /* Tangent point of each line crossing, stored per major line at slot c - sweep_floor(s_k). */
-  size_t slots = (size_t)nm * (size_t)(nn + 1);
-  float *th = db_alloc(slots * 2, sizeof(float), err);
+  const double inv_dp = t != 0 ? 1.0 / t : 0.0; /* 1 / (minor change per step) */
+  /* Tangent point of each line crossing, stored per major line at slot c - floor(St*k): sample n
+   * lies between slots sub*n and sub*n + 1. */
+  const size_t ns = (size_t)sub * (size_t)(nn - 1) + 2;
+  size_t slots = (size_t)nm * ns;
+  float *th = work ? work : db_alloc(slots * 2, sizeof(float), err);
   if (!th) return DAYBAKE_E_NOMEM;
-  float *td = th + slots;
-  for (size_t k = 0; k < slots; k++) { th[k] = NAN; td[k] = 0; }
-  /* Lines c cover every crossing: minor positions c - t*k must reach [0, nn-1] for some k. */
-  double span = t * (double)(nm - 1);
-  long c_lo = (long)sweep_floor(fmin(0.0, span)) - 1, c_hi = (long)ceil(fmax(0.0, span)) + nn;
+  float *td = th + slots; /* td <= 0: no tangent point (th unset) */
+  memset(td, 0, slots * sizeof(float));
+  /* Lines c cover every crossing: minor positions (c - St*k)/sub must reach [0, nn-1] for some k. */
+  double span = St * (double)(nm - 1);
+  long c_lo = (long)sweep_floor(fmin(0.0, span)) - 1, c_hi = (long)ceil(fmax(0.0, span)) + (long)sub * (nn - 1) + 1;
   long nlines = c_hi - c_lo + 1;
   int fail = 0;
 #pragma omp parallel
   {
-    double *hx = malloc((size_t)(nm + ext) * 2 * sizeof(double));
+    /* hull (x, y) pairs, newest last; the line's points not yet in the hull (x, y) */
+    double *hx = malloc((size_t)(nm + ext) * 16 * sizeof(double));
+    double *px = hx ? hx + 8 * (size_t)(nm + ext) : NULL;
     if (!hx) {
 #pragma omp atomic write
       fail = 1;
@@ -130,66 +166,150 @@ daybake_status horizon_map(const daybake_heightmap *hm, daybake_edge edge, doubl
     for (long li = 0; li < nlines; li++) {
       if (!hx) continue;
       long c = c_lo + li;
-      int top = -1; /* hull: (distance x, height y) pairs in hx, newest last */
-      for (int k = -ext; k < nm; k++) {
-        double p = (double)c - t * (double)k;
-        if (edge == DAYBAKE_EDGE_OPEN && (p < 0 || p > (double)(nn - 1))) continue; /* off the map */
+      int top = -1, np = 0, ins = 0;
+      double p_prev = NAN, y_prev = NAN; /* minor position and height at step k - 1 (NaN: off the map) */
+      int k_begin = -ext, k_end = nm;
+      if (edge == DAYBAKE_EDGE_OPEN && St != 0) {
+        /* Only the steps where the line is over the map: St*k in [c - sub*(nn-1), c]. */
+        double ka = ((double)c - (double)sub * (nn - 1)) / St, kb = (double)c / St;
+        if (ka > kb) { double q = ka; ka = kb; kb = q; }
+        if (ka > k_begin + 1) k_begin = (int)sweep_floor(ka) - 1;
+        if (kb < k_end - 2) k_end = (int)ceil(kb) + 2;
+        if (k_begin < 0) k_begin = 0;
+      }
+      for (int k = k_begin; k < k_end; k++) {
+        double stk = St * (double)k;
+        double p = ((double)c - stk) / (double)sub;
         int m = sa > 0 ? nm - 1 - k : k;
-        int n0 = (int)sweep_floor(p);
-        double w = p - n0;
-        double y;
-        if (edge == DAYBAKE_EDGE_OPEN && n0 >= nn - 1) { n0 = nn - 1; y = sweep_height(&g, m, n0); }
-        else {
-          double y0 = sweep_height(&g, m, n0), y1 = w > 0 ? sweep_height(&g, m, n0 + 1) : y0;
-          y = (1.0 - w) * y0 + w * y1;
+        double y = NAN;
+        int on = !(edge == DAYBAKE_EDGE_OPEN && (p < 0 || p > (double)(nn - 1)));
+        if (on) {
+          int n0 = (int)sweep_floor(p);
+          double w = p - n0;
+          if (edge == DAYBAKE_EDGE_OPEN && n0 >= nn - 1) { n0 = nn - 1; y = horizon_height(&g, m, n0); }
+          else {
+            double y0 = horizon_height(&g, m, n0), y1 = w > 0 ? horizon_height(&g, m, n0 + 1) : y0;
+            y = (1.0 - w) * y0 + w * y1;
+          }
         }
-        if (isnan(y)) continue; /* a hole casts nothing; the terrain beyond it still does */
+        if (on && !isnan(p_prev) && t != 0) {
+          /* Between steps k - 1 and k: where the line crosses a minor grid line the surface is
+           * the linear mix of two samples along the major axis (an exact point of the profile).
+           * Inside a cell the profile is a parabola (the patch's twist); on a step that stays in
+           * one cell (always on a diagonal) it bulges most, by up to a quarter of the twist, and
+           * where it rises above its chord its midpoint joins too. On split steps the pieces are
+           * shorter and the bulge (quadratic in their length) is not worth its four reads. */
+          int mp = sa > 0 ? m + 1 : m - 1;
+          double lo = fmin(p_prev, p), hi = fmax(p_prev, p);
+          double nc = -sweep_floor(-lo);
+          if (nc == lo) nc += 1.0;
+          double ab[3], yb[3];
+          int nb = 0;
+          ab[nb] = 0.0; yb[nb++] = y_prev;
+          if (nc < hi) {
+            double a = (p_prev - nc) * inv_dp;
+            double y0 = horizon_height(&g, mp, (int)nc), y1 = horizon_height(&g, m, (int)nc);
+            ab[nb] = a; yb[nb++] = (1.0 - a) * y0 + a * y1;
+          }
+          ab[nb] = 1.0; yb[nb++] = y;
+          for (int q = 0; q + 1 < nb; q++) {
+            if (nb == 2 && !isnan(yb[q]) && !isnan(yb[q + 1])) {
+              double am = 0.5 * (ab[q] + ab[q + 1]);
+              double pm = p_prev + (p - p_prev) * am;
+              int nf = (int)sweep_floor(pm);
+              double b = pm - nf;
+              double z0 = (1.0 - am) * horizon_height(&g, mp, nf) + am * horizon_height(&g, m, nf);
+              double z1 = (1.0 - am) * horizon_height(&g, mp, nf + 1) + am * horizon_height(&g, m, nf + 1);
+              double zm = (1.0 - b) * z0 + b * z1;
+              if (zm > 0.5 * (yb[q] + yb[q + 1])) {
+                px[2 * np] = ((double)(k - 1) + am) * L; px[2 * np + 1] = zm; np++;
+              }
+            }
+            if (q + 1 < nb - 1 && !isnan(yb[q + 1])) {
+              px[2 * np] = ((double)(k - 1) + ab[q + 1]) * L; px[2 * np + 1] = yb[q + 1]; np++;
+            }
+          }
+        }
+        p_prev = on ? p : NAN;
+        y_prev = y;
+        if (!on || isnan(y)) continue; /* off the map; a hole casts nothing, the terrain beyond it still does */
         double x = (double)k * L;
-        while (top >= 1) {
-          double s1 = (hx[2 * top + 1] - y) / (x - hx[2 * top]);
-          double s0 = (hx[2 * top - 1] - y) / (x - hx[2 * top - 2]);
-          if (s0 >= s1) top--; else break;
+        /* Points at least `near` steps ahead join the hull (upper hull: pop what they hide). */
+        double xlim = (double)(k - near) * L;
+        while (ins < np && px[2 * ins] <= xlim) {
+          double xi = px[2 * ins], yi = px[2 * ins + 1];
+          /* Pop the top while the one below it is seen at least as high from the new point
+           * (slopes compared cross-multiplied: both distances are positive). */
+          while (top >= 1) {
+            double a1 = (hx[2 * top + 1] - yi) * (xi - hx[2 * top - 2]);
+            double a0 = (hx[2 * top - 1] - yi) * (xi - hx[2 * top]);
+            if (a0 >= a1) top--; else break;
+          }
+          top++;
+          hx[2 * top] = xi; hx[2 * top + 1] = yi;
+          ins++;
         }
-        long slot = c - (long)sweep_floor(t * (double)k);
-        if (k >= 0 && slot >= 0 && slot <= nn) {
-          size_t idx = (size_t)m * (size_t)(nn + 1) + (size_t)slot;
-          if (top >= 0) { th[idx] = (float)hx[2 * top + 1]; td[idx] = (float)(x - hx[2 * top]); }
-          else { th[idx] = NAN; td[idx] = -1.0f; /* on the map, nothing ahead */ }
+        long slot = c - (long)sweep_floor(stk);
+        if (k >= 0 && slot >= 0 && (size_t)slot < ns) {
+          /* Tangent from (x, y) to the hull: the first vertex not beaten by the next one
+           * (the slopes along an upper hull seen from beyond its end rise, then fall). */
+          size_t idx = (size_t)m * ns + (size_t)slot;
+          if (top >= 0) {
+            /* From the newest vertex down while the one below is seen at least as high: the
+             * tangent is mostly within a few vertices of the top. */
+            int lo = top;
+            while (lo >= 1) {
+              double f1 = (hx[2 * lo + 1] - y) * (x - hx[2 * lo - 2]);
+              double f0 = (hx[2 * lo - 1] - y) * (x - hx[2 * lo]);
+              if (f0 >= f1) lo--; else break;
+            }
+            th[idx] = (float)hx[2 * lo + 1]; td[idx] = (float)(x - hx[2 * lo]);
+          } else {
+            td[idx] = -1.0f; /* on the map, nothing ahead beyond the exact near field */
+          }
         }
-        top++;
-        hx[2 * top] = x; hx[2 * top + 1] = y;
+        px[2 * np] = x; px[2 * np + 1] = y;
+        np++;
       }
     }
     free(hx);
   }
-  if (fail) { free(th); return db_fail(err, DAYBAKE_E_NOMEM, "horizon: cannot allocate the hull stacks"); }
+  if (fail) { if (!work) free(th); return db_fail(err, DAYBAKE_E_NOMEM, "horizon: cannot allocate the hull stacks"); }
 #pragma omp parallel for schedule(static)
   for (int m = 0; m < nm; m++) {
     int k = sa > 0 ? nm - 1 - m : m;
-    double sk = t * (double)k;
-    double w = sk - sweep_floor(sk); /* sample n lies at crossing slot n plus w */
-    const float *rh = th + (size_t)m * (size_t)(nn + 1), *rd = td + (size_t)m * (size_t)(nn + 1);
+    double sk = St * (double)k;
+    double w = sk - sweep_floor(sk); /* sample n lies at crossing slot sub*n plus w */
+    const float *rh = th + (size_t)m * ns, *rd = td + (size_t)m * ns;
     for (int n = 0; n < nn; n++) {
       ptrdiff_t idx = (ptrdiff_t)m * g.sm + (ptrdiff_t)n * g.sn;
       double h = hm->h[idx];
       if (isnan(h)) { tan_out[idx] = -INFINITY; continue; }
-      /* Crossings at n - w (slot n, weight 1 - w) and n + 1 - w (slot n + 1, weight w). */
-      double acc = 0, wsum = 0;
+      /* Crossings at sub*n - w (weight 1 - w) and sub*n + 1 - w (weight w), in 1/sub cells. */
+      /* Where one of the two lines has nothing ahead (it leaves an open map, or only holes),
+       * the nearer line decides: renormalising onto the other would hand a sample whose own
+       * ray leaves the map the horizon of a line up to a cell beside it. */
+      double acc = 0, wsum = 0, wmiss = 0;
       double wt[2] = { 1.0 - w, w };
       for (int q = 0; q < 2; q++) {
         if (!(wt[q] > 0)) continue;
-        float hh = rh[n + q], dd = rd[n + q];
-        if (isnan(hh) || !(dd > 0)) continue;
+        float hh = rh[(size_t)sub * n + q], dd = rd[(size_t)sub * n + q];
+        if (!(dd > 0) || isnan(hh)) { wmiss += wt[q]; continue; }
         acc += wt[q] * ((double)hh - h) / (double)dd;
         wsum += wt[q];
       }
-      double far = wsum > 0 ? acc / wsum : -INFINITY;
-      double near = horizon_near(&g, m, n, h, HORIZON_NEAR_STEPS);
-      tan_out[idx] = (float)(near > far ? near : far);
+      double far = wsum > 0 && wmiss <= 0.5 ? acc / wsum : -INFINITY;
+      double nr = horizon_near(&g, m, n, h, near);
+      tan_out[idx] = (float)(nr > far ? nr : far);
     }
   }
-  free(th);
+  if (!work) free(th);
   return DAYBAKE_OK;
+}
+
+daybake_status horizon_map(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg, float *tan_out,
+                           daybake_error *err) {
+  return horizon_map_lines(hm, edge, azimuth_deg, HORIZON_SUBLINES, HORIZON_NEAR_STEPS, NULL, tan_out, err);
 }
 
 static daybake_status horizon_check(const daybake_trace_options *opt, daybake_error *err) {
@@ -279,17 +399,21 @@ static daybake_status horizon_prepare(void *state, const daybake_heightmap *hm, 
   }
   st->angles = db_alloc(st->plan.bytes, 1, err);
   float *tan_map = db_alloc(npix, sizeof(float), err);
-  if (!st->angles || !tan_map) {
-    free(tan_map); free(st->angles); st->angles = NULL; st->plan.count = 0;
+  /* One workspace for all K sweeps (a fresh one per sweep costs its page faults K times). */
+  float *work = db_alloc(2 * horizon_slots(hm->width, hm->height, HORIZON_SUBLINES), sizeof(float), err);
+  if (!st->angles || !tan_map || !work) {
+    free(work); free(tan_map); free(st->angles); st->angles = NULL; st->plan.count = 0;
     return DAYBAKE_E_NOMEM;
   }
   for (int q = 0; q < st->plan.count; q++) {
-    daybake_status s = horizon_map(hm, opt->edge, db_wrap360(st->plan.az_start_deg + st->rel[q]), tan_map, err);
-    if (s != DAYBAKE_OK) { free(tan_map); free(st->angles); st->angles = NULL; st->plan.count = 0; return s; }
+    daybake_status s = horizon_map_lines(hm, opt->edge, db_wrap360(st->plan.az_start_deg + st->rel[q]), HORIZON_SUBLINES,
+                                         HORIZON_NEAR_STEPS, work, tan_map, err);
+    if (s != DAYBAKE_OK) { free(work); free(tan_map); free(st->angles); st->angles = NULL; st->plan.count = 0; return s; }
     uint16_t *dst = st->angles + (size_t)q * npix;
 #pragma omp parallel for schedule(static)
     for (long k = 0; k < (long)npix; k++) dst[k] = horizon_quantise(db_deg(atan((double)tan_map[k])));
   }
+  free(work);
   free(tan_map);
   return DAYBAKE_OK;
 }
@@ -348,10 +472,14 @@ static daybake_status horizon_shadow(void *state, const daybake_heightmap *hm, c
 }
 
 static size_t horizon_bytes(int width, int height, const daybake_trace_options *opt) {
-  /* Per frame: tangent points per crossing (2 floats) plus the slope map (1 float); the day's
-   * precompute adds 2 bytes per sample per azimuth (see horizon_plan_make). */
+  /* Per frame: a tangent point (2 floats) per line crossing, HORIZON_SUBLINES crossings per
+   * sample, plus the slope map (1 float) and per thread the hull and the line's points (16
+   * doubles per step); the day's precompute adds 2 bytes per sample per azimuth
+   * (see horizon_plan_make). */
+  (void)opt;
   size_t n = (size_t)width * (size_t)height;
-  return n * 3 * sizeof(float) + (size_t)(width > height ? width : height) * 8 * 3 * 2;
+  return 2 * horizon_slots(width, height, HORIZON_SUBLINES) * sizeof(float) + n * sizeof(float) +
+         (size_t)(width > height ? width : height) * 16 * sizeof(double) * 2;
 }
 
 const trace_method_ops trace_horizon_ops = { "horizon", horizon_create, horizon_prepare, horizon_shadow,

@@ -35,9 +35,9 @@ static const method_bounds bounds[] = {
   /* exact near field + exact tests at the neighbours' maxima + exact walk where the propagated
    * shadow height is within 1 m: measured 0.000% at 5, 20, 45 deg, soft MAE 0.0004 (traceB) */
   {DAYBAKE_METHOD_SWEEP, {0.05, 0.05, 0.05}, 0.5, 0.005},
-  /* hull lines resampled to the grid: measured 1.11%, 1.04%, 0.36% at az 213.7, 0 on the axis;
-   * soft MAE 0.018 (traceB) */
-  {DAYBAKE_METHOD_HORIZON, {1.5, 1.5, 0.6}, 1.0, 0.025},
+  /* hull lines (2 per cell) resampled to the grid, first 2 steps exact: measured 0.31%, 0.17%,
+   * 0.025% at az 213.7, 0 on the axis; soft MAE 0.0014 (horizon) */
+  {DAYBAKE_METHOD_HORIZON, {0.5, 0.3, 0.06}, 1.0, 0.005},
   /* exact first cell + interpolated far field + exact walks of marginal samples: measured 0.076%,
    * 0.053%, 0.035% at az 213.7, 0 on the axis; soft MAE 0.0059 (no walks when soft) (fast) */
   {DAYBAKE_METHOD_SWEEPFAST, {0.2, 0.2, 0.2}, 0.5, 0.012},

@@ -20,9 +20,9 @@ static const extreme_allowance allowances[] = {
   /* the flag map's answer (defect 7) depends on where the map edge lies */
   {DAYBAKE_METHOD_SEED, 0, 1.0, 3.5},
   {DAYBAKE_METHOD_SWEEP, 0, 0.0, 1.0},
-  /* the hull lines are resampled to the grid: where t = +-1 becomes 1 - 1e-16 the line family
-   * shifts by a line and the resampling mixes other neighbours (about 1% of this map's samples) */
-  {DAYBAKE_METHOD_HORIZON, 64, 2.0, 2.0},
+  /* the hull lines are resampled to the grid (t = 1 - 1e-16 is snapped to the diagonal, so no
+   * seam); measured 0 seam samples, 4 of 7680 wrap samples, 0.35% on the non-square hills */
+  {DAYBAKE_METHOD_HORIZON, 0, 0.2, 1.0},
   {DAYBAKE_METHOD_SWEEPFAST, 0, 0.0, 1.0},
 };
 static const extreme_allowance *allowance_of(daybake_method m) {

@@ -62,7 +62,9 @@ int main(void) {
       CHECK_OK(daybake_slope(&hm, DAYBAKE_NORMAL_CENTRAL, DAYBAKE_EDGE_OPEN, azs[i], els[e], s, &err), &err);
       double d = scene_disagreement(&hm, a, b, s);
       fprintf(stderr, "horizon az %5.1f el %2.0f: %.3f%%\n", azs[i], els[e], d);
-      CHECK_MSG(d <= 1.5, "az %g el %g: %.3f%% > 1.5%%", azs[i], els[e], d);
+      /* measured at most 0.51% (az 23.7 el 2; 1-2% before the lines got sub-lines, an exact
+       * second step and the patch slope at the sample) */
+      CHECK_MSG(d <= 0.8, "az %g el %g: %.3f%% > 0.8%%", azs[i], els[e], d);
     }
   /* Soft: exact circular segment above the horizon angle. */
   oh.soft = orf.soft = 1;
@@ -72,7 +74,7 @@ int main(void) {
   for (size_t k = 0; k < n; k++) mae += fabs((double)a[k] - (double)b[k]);
   mae /= (double)n;
   fprintf(stderr, "horizon soft MAE %.5f\n", mae);
-  CHECK(mae <= 0.025);
+  CHECK(mae <= 0.006); /* measured 0.0027 */
   oh.soft = orf.soft = 0;
 
   /* Precompute over 200..230 deg: a frame on a precomputed azimuth matches the per-frame answer

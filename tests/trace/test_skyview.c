@@ -7,6 +7,7 @@
 #include <omp.h>
 #include <time.h>
 
+#include "trace/surface.h"
 #include "trace_scenes.h"
 
 int main(void) {
@@ -37,9 +38,23 @@ int main(void) {
     scene_finish(&hm);
     float *v = malloc((size_t)N * N * 4), *v1 = malloc((size_t)N * N * 4);
     CHECK_OK(daybake_sky_view(&hm, DAYBAKE_EDGE_OPEN, 16, v, &err), &err);
-    double expect = 1.0 / (1.0 + k * k); /* cos^2(atan k) */
-    fprintf(stderr, "cone pit: svf %.4f, closed form %.4f\n", v[100 * N + 100], expect);
-    CHECK_NEAR(v[100 * N + 100], expect, 0.02);
+    /* The smooth cone's closed form is cos^2(atan k); the bilinear surface of its samples rises
+     * faster than k out of the apex off the axes (sqrt(2) k along a diagonal), and DESIGN.md's
+     * surface is the bilinear one: so the expectation is the same formula over the exact horizons
+     * of the reference walk in the same 16 directions, and the smooth cone bounds it from above. */
+    double smooth = 1.0 / (1.0 + k * k);
+    double sum = 0;
+    for (int d = 0; d < 16; d++) {
+      double a = (d + 0.5) * 360.0 / 16 * DB_PI / 180.0;
+      surf_ray r;
+      surf_ray_init(&r, &hm, sin(a), -cos(a), 0.1, 0.0, 100, 100);
+      double g = surf_ray_horizon(&hm, DAYBAKE_EDGE_OPEN, &r, 0.0, INFINITY, -INFINITY, INFINITY);
+      if (g > 0) sum += g * g / (1.0 + g * g);
+    }
+    double expect = 1.0 - sum / 16;
+    fprintf(stderr, "cone pit: svf %.4f, exact bilinear %.4f, smooth cone %.4f\n", v[100 * N + 100], expect, smooth);
+    CHECK_NEAR(v[100 * N + 100], expect, 0.01);
+    CHECK(v[100 * N + 100] < smooth);
     /* Determinism across thread counts. */
     omp_set_num_threads(1);
     CHECK_OK(daybake_sky_view(&hm, DAYBAKE_EDGE_OPEN, 16, v1, &err), &err);
