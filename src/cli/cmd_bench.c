@@ -28,7 +28,8 @@ static void bench_usage(FILE *f) {
   fputs("usage: daybake bench [--heightmap FILE --cell-size M [--cell-size-y M] [--height-scale S]\n"
         "                      [--height-offset O] | --size N [--relief M]] [--methods LIST]\n"
         "                      [--elevations LIST] [--azimuths LIST] [--repeat N] [--soft] [--day]\n"
-        "                      [--json FILE] [--plot FILE.svg] [--threads N] [--ref-rows N]\n"
+        "                      [--horizon-tolerances LIST] [--json FILE] [--plot FILE.svg] [--threads N]\n"
+        "                      [--ref-rows N]\n"
         "       daybake bench --models [...]   (effect of each optional model, see --models --help)\n"
         "Times each tracer method per frame (median of --repeat runs) and compares it with the exact\n"
         "reference measured in the same run: % of sun-facing samples (N.L > 0.05) whose shadow differs,\n"
@@ -42,6 +43,9 @@ static void bench_usage(FILE *f) {
         "  --soft           also soft shadows (sun disk), compared with the soft reference\n"
         "  --day            a whole day (144 frames, 21 June at 45.83 N 6.87 E) per method, horizon\n"
         "                   prepared once for the day; accuracy on every 8th daytime frame\n"
+        "  --horizon-tolerances LIST  with --day: the horizon day once per tolerance (degrees,\n"
+        "                   e.g. 0,1,2.5,5,10; 0 = every frame's own azimuth), rows named\n"
+        "                   \"horizon tol=T K=N (day)\" with N the azimuths precomputed\n"
         "  --ref-rows N     rows the reference runs on for maps over 1024^2 (default 128; 0 = all)\n"
         "  --threads N      OpenMP threads (default: all)\n", f);
 }
@@ -162,8 +166,8 @@ int cmd_bench(int argc, char **argv) {
   const char *hm_path = NULL, *json_path = NULL, *plot_path = NULL;
   double cell = 0, cell_y = 0, hscale = 0, hoffset = 0, relief = 2000;
   int size = 0, repeat = 3, threads = 0, soft = 0, day = 0, ref_rows = BENCH_REF_ROWS;
-  double els[64] = {2, 5, 10, 20, 45, 70}, azs[64] = {90, 135, 213.7, 290};
-  int nel = 6, naz = 4;
+  double els[64] = {2, 5, 10, 20, 45, 70}, azs[64] = {90, 135, 213.7, 290}, tols[64];
+  int nel = 6, naz = 4, ntol = 0;
   daybake_method methods[16];
   int nmeth = DAYBAKE_METHOD_COUNT; /* default: every method */
   for (int i = 0; i < DAYBAKE_METHOD_COUNT; i++) methods[i] = (daybake_method)i;
@@ -188,6 +192,7 @@ int cmd_bench(int argc, char **argv) {
     else if (strcmp(a, "--repeat") == 0) { NEED_VALUE(); if (cli_parse_int(v, &repeat) || repeat < 1 || repeat > 1000) { cli_error("bench: --repeat '%s' is not in [1, 1000]", v); return 2; } }
     else if (strcmp(a, "--threads") == 0) { NEED_VALUE(); if (cli_parse_int(v, &threads) || threads < 1 || threads > 1024) { cli_error("bench: --threads '%s' is not in [1, 1024]", v); return 2; } }
     else if (strcmp(a, "--ref-rows") == 0) { NEED_VALUE(); if (cli_parse_int(v, &ref_rows) || ref_rows < 0) { cli_error("bench: --ref-rows '%s' is not a count", v); return 2; } }
+    else if (strcmp(a, "--horizon-tolerances") == 0) { NEED_VALUE(); if ((ntol = bench_parse_list(v, tols, 64)) <= 0) { cli_error("bench: --horizon-tolerances '%s' is not a list of numbers", v); return 2; } }
     else if (strcmp(a, "--json") == 0) { NEED_VALUE(); json_path = v; }
     else if (strcmp(a, "--plot") == 0) { NEED_VALUE(); plot_path = v; }
     else if (strcmp(a, "--soft") == 0) soft = 1;
@@ -197,6 +202,9 @@ int cmd_bench(int argc, char **argv) {
   }
   for (int k = 0; k < nel; k++)
     if (!(els[k] > 0 && els[k] <= 90)) { cli_error("bench: elevation %g is outside (0, 90]", els[k]); return 2; }
+  for (int k = 0; k < ntol; k++)
+    if (!(tols[k] >= 0 && tols[k] <= 45)) { cli_error("bench: horizon tolerance %g deg is outside [0, 45]", tols[k]); return 2; }
+  if (ntol && !day) { cli_error("bench: --horizon-tolerances needs --day (it sets the day's precompute)"); return 2; }
   if (hm_path && size) { cli_error("bench: give --heightmap or --size, not both"); return 2; }
   if (hm_path && !(cell > 0)) { cli_error("bench: --heightmap %s needs --cell-size (metres)", hm_path); return 2; }
   if (threads) omp_set_num_threads(threads);
@@ -348,8 +356,10 @@ int cmd_bench(int argc, char **argv) {
     double day_az[NF];
     int nd = 0;
     for (int f = 0; f < NF; f++) if (fel[f] > 0) day_az[nd++] = faz[f];
+    daybake_trace_options o_def;
+    daybake_trace_options_default(&o_def);
     horizon_plan plan;
-    horizon_plan_make(day_az, nd, 0.5, W, H, &plan);
+    horizon_plan_make(day_az, nd, o_def.horizon_tolerance_deg, W, H, &plan);
     printf("day: 144 frames (%d with the sun up), 2026-06-21 at 45.83 N 6.87 E; horizon plan: ", nday);
     if (plan.count) printf("%d %s azimuths over %.1f deg (mean step %.3f deg, %.1f MiB)\n", plan.count,
                            plan.own_azimuths ? "of the day's own" : "evenly spaced", plan.span_deg, plan.step_deg,
@@ -357,46 +367,64 @@ int cmd_bench(int argc, char **argv) {
     else printf("per frame (%s)\n", plan.reason);
     for (int im = 0; im < nmeth; im++) {
       daybake_method m = methods[im];
-      daybake_trace_options o;
-      daybake_trace_options_default(&o);
-      o.method = m;
-      o.soft = soft;
-      bench_result res;
-      memset(&res, 0, sizeof res);
-      snprintf(res.method, sizeof res.method, "%s%s (day)", daybake_method_name(m), soft ? "+soft" : "");
-      res.day = 1;
-      daybake_tracer *tr = NULL;
-      if (daybake_tracer_create(&hm, &o, &tr, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; continue; }
-      double t0 = omp_get_wtime();
-      if (daybake_tracer_prepare(tr, day_az, nd, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; daybake_tracer_destroy(tr); continue; }
-      double tprep = omp_get_wtime() - t0;
-      double total = tprep, dsum = 0, lsum = 0, vsum = 0;
-      int ncmp = 0, ok = 1, dayi = 0;
-      for (int f = 0; f < NF && ok; f++) {
-        double t1 = omp_get_wtime();
-        if (daybake_tracer_shadow(tr, faz[f], fel[f], vis, &err) != DAYBAKE_OK) { ok = 0; break; }
-        total += omp_get_wtime() - t1;
-        if (fel[f] > 0 && (dayi++ % 8) == 0 && m != DAYBAKE_METHOD_REFERENCE) {
-          /* Accuracy on every 8th daytime frame (outside the timed part). */
-          bench_reference_rows(&hm, &bm, DAYBAKE_EDGE_OPEN, soft, DAYBAKE_SUN_RADIUS_DEG, faz[f], fel[f], &br, ref);
-          if (daybake_slope(&hm, DAYBAKE_NORMAL_CENTRAL, DAYBAKE_EDGE_OPEN, faz[f], fel[f], slope, &err) != DAYBAKE_OK) { ok = 0; break; }
-          double d, l, v;
-          bench_compare(&hm, &br, vis, ref, slope, &d, &l, &v);
-          if (d > dsum) dsum = d;
-          lsum += l; vsum += v; ncmp++;
+      /* horizon with --horizon-tolerances: one day per tolerance (the trade curve). */
+      int nrun = m == DAYBAKE_METHOD_HORIZON && ntol ? ntol : 1;
+      for (int ir = 0; ir < nrun; ir++) {
+        daybake_trace_options o;
+        daybake_trace_options_default(&o);
+        o.method = m;
+        o.soft = soft;
+        bench_result res;
+        memset(&res, 0, sizeof res);
+        snprintf(res.method, sizeof res.method, "%s%s (day)", daybake_method_name(m), soft ? "+soft" : "");
+        horizon_plan run_plan = plan;
+        if (m == DAYBAKE_METHOD_HORIZON && ntol) {
+          /* Tolerance 0: below any spacing of the day's azimuths, so each frame's own is
+           * precomputed (the tracer takes (0, 45]; 0 there means the default). */
+          o.horizon_tolerance_deg = tols[ir] > 0 ? tols[ir] : 1e-6;
+          horizon_plan_make(day_az, nd, o.horizon_tolerance_deg, W, H, &run_plan);
+          char name[128];
+          snprintf(name, sizeof name, "horizon%s tol=%g K=%d%s (day)", soft ? "+soft" : "", tols[ir], run_plan.count,
+                   run_plan.count ? (run_plan.own_azimuths ? " own" : " even") : " per-frame");
+          size_t ln = strlen(name);
+          if (ln >= sizeof res.method) ln = sizeof res.method - 1;
+          memcpy(res.method, name, ln);
+          res.method[ln] = 0;
         }
+        res.day = 1;
+        daybake_tracer *tr = NULL;
+        if (daybake_tracer_create(&hm, &o, &tr, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; continue; }
+        double t0 = omp_get_wtime();
+        if (daybake_tracer_prepare(tr, day_az, nd, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; daybake_tracer_destroy(tr); continue; }
+        double tprep = omp_get_wtime() - t0;
+        double total = tprep, dsum = 0, lsum = 0, vsum = 0;
+        int ncmp = 0, ok = 1, dayi = 0;
+        for (int f = 0; f < NF && ok; f++) {
+          double t1 = omp_get_wtime();
+          if (daybake_tracer_shadow(tr, faz[f], fel[f], vis, &err) != DAYBAKE_OK) { ok = 0; break; }
+          total += omp_get_wtime() - t1;
+          if (fel[f] > 0 && (dayi++ % 8) == 0 && m != DAYBAKE_METHOD_REFERENCE) {
+            /* Accuracy on every 8th daytime frame (outside the timed part). */
+            bench_reference_rows(&hm, &bm, DAYBAKE_EDGE_OPEN, soft, DAYBAKE_SUN_RADIUS_DEG, faz[f], fel[f], &br, ref);
+            if (daybake_slope(&hm, DAYBAKE_NORMAL_CENTRAL, DAYBAKE_EDGE_OPEN, faz[f], fel[f], slope, &err) != DAYBAKE_OK) { ok = 0; break; }
+            double d, l, v;
+            bench_compare(&hm, &br, vis, ref, slope, &d, &l, &v);
+            if (d > dsum) dsum = d;
+            lsum += l; vsum += v; ncmp++;
+          }
+        }
+        daybake_tracer_destroy(tr);
+        if (!ok) { cli_error("bench: %s: %s", daybake_method_name(m), err.message); status = 1; continue; }
+        res.seconds = total / NF;
+        res.day_total = total;
+        res.day_prepare = tprep;
+        res.disagree_pct = dsum;
+        res.light_mae = ncmp ? lsum / ncmp : 0;
+        res.vis_mae = ncmp ? vsum / ncmp : 0;
+        res.work_bytes = (double)daybake_tracer_bytes(m, W, H, &o) + (m == DAYBAKE_METHOD_HORIZON ? (double)run_plan.bytes : 0);
+        res.peak_rss = bench_peak_rss_bytes();
+        bench_report_add(&rep, &res);
       }
-      daybake_tracer_destroy(tr);
-      if (!ok) { cli_error("bench: %s: %s", daybake_method_name(m), err.message); status = 1; continue; }
-      res.seconds = total / NF;
-      res.day_total = total;
-      res.day_prepare = tprep;
-      res.disagree_pct = dsum;
-      res.light_mae = ncmp ? lsum / ncmp : 0;
-      res.vis_mae = ncmp ? vsum / ncmp : 0;
-      res.work_bytes = (double)daybake_tracer_bytes(m, W, H, &o) + (m == DAYBAKE_METHOD_HORIZON ? (double)plan.bytes : 0);
-      res.peak_rss = bench_peak_rss_bytes();
-      bench_report_add(&rep, &res);
     }
     bench_report_ratios(&rep);
     bench_report_print(&rep, stdout);

@@ -89,7 +89,7 @@ static double horizon_near(const sweep_geom *g, int m, int n, double ref, int st
       double h01, h11;
       if (t == 0) { h01 = h00; h11 = h10; }
       else { h01 = horizon_height(g, m0, n0 + 1); h11 = horizon_height(g, m0 + 1, n0 + 1); }
-      if (isnan(h00) || isnan(h10) || isnan(h01) || isnan(h11)) return best; /* off the map or a hole */
+      if (isnan(h00) || isnan(h10) || isnan(h01) || isnan(h11)) return best / g->step_m; /* off the map or a hole */
       double a0 = (double)(m - m0), b0 = (double)(n - n0);
       double A = h10 - h00, B = h01 - h00, G = h00 - h10 - h01 + h11;
       double c0 = (h00 - ref) + A * a0 + B * b0 + G * a0 * b0;
@@ -97,20 +97,22 @@ static double horizon_near(const sweep_geom *g, int m, int n, double ref, int st
       double c2 = G * sa * t;
       /* At the sample itself (u -> 0+, c0 = 0) f/u tends to c1, the patch's slope along the ray:
        * a patch rising faster than the ray right at the start shadows the sample (DESIGN.md). */
-      if (ua == 0 && c1 / g->step_m > best) best = c1 / g->step_m;
-      double cand[3] = { ua, ub, -1 };
-      /* f/u = c0/u + c1 + c2 u has an interior maximum only where it is concave (c0 < 0, c2 < 0);
-       * with c0 > 0 the stationary point is a minimum. */
-      if (c0 < 0 && c2 < 0) cand[2] = sqrt(c0 / c2);
-      for (int c = 0; c < 3; c++) {
-        double u = cand[c];
-        if (!(u > 0) || u < ua || u > ub) continue;
-        double v = (c0 + (c1 + c2 * u) * u) / (u * g->step_m);
-        if (v > best) best = v;
+      if (ua == 0 && c1 > best) best = c1;
+      /* The piece's start is the previous piece's end (the surface is continuous): only its end
+       * and, where f/u = c0/u + c1 + c2 u is concave (c0 < 0, c2 < 0), its stationary point (with
+       * c0 > 0 that is a minimum). Slopes per step here, per metre at the end. */
+      double vb = (c0 + (c1 + c2 * ub) * ub) / ub;
+      if (vb > best) best = vb;
+      if (c0 < 0 && c2 < 0) {
+        double u = sqrt(c0 / c2);
+        if (u > ua && u < ub) {
+          double v = c0 / u + c1 + c2 * u;
+          if (v > best) best = v;
+        }
       }
     }
   }
-  return best;
+  return best / g->step_m;
 }
 
 /* Horizon slope (tan of the horizon angle; -INFINITY where nothing rises ahead) of every sample
@@ -146,8 +148,9 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
   size_t slots = (size_t)nm * ns;
   float *th = work ? work : db_alloc(slots * 2, sizeof(float), err);
   if (!th) return DAYBAKE_E_NOMEM;
-  float *td = th + slots; /* td <= 0: no tangent point (th unset) */
-  memset(td, 0, slots * sizeof(float));
+  /* Interleaved (height, distance) per slot: a line step writes one cache line, not two.
+   * distance <= 0: no tangent point (height unset). */
+  memset(th, 0, slots * 2 * sizeof(float));
   /* Lines c cover every crossing: minor positions (c - St*k)/sub must reach [0, nn-1] for some k. */
   double span = St * (double)(nm - 1);
   long c_lo = (long)sweep_floor(fmin(0.0, span)) - 1, c_hi = (long)ceil(fmax(0.0, span)) + (long)sub * (nn - 1) + 1;
@@ -263,9 +266,9 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
               double f0 = (hx[2 * lo - 1] - y) * (x - hx[2 * lo]);
               if (f0 >= f1) lo--; else break;
             }
-            th[idx] = (float)hx[2 * lo + 1]; td[idx] = (float)(x - hx[2 * lo]);
+            th[2 * idx] = (float)hx[2 * lo + 1]; th[2 * idx + 1] = (float)(x - hx[2 * lo]);
           } else {
-            td[idx] = -1.0f; /* on the map, nothing ahead beyond the exact near field */
+            th[2 * idx + 1] = -1.0f; /* on the map, nothing ahead beyond the exact near field */
           }
         }
         px[2 * np] = x; px[2 * np + 1] = y;
@@ -280,7 +283,7 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
     int k = sa > 0 ? nm - 1 - m : m;
     double sk = St * (double)k;
     double w = sk - sweep_floor(sk); /* sample n lies at crossing slot sub*n plus w */
-    const float *rh = th + (size_t)m * ns, *rd = td + (size_t)m * ns;
+    const float *rt = th + 2 * (size_t)m * ns;
     for (int n = 0; n < nn; n++) {
       ptrdiff_t idx = (ptrdiff_t)m * g.sm + (ptrdiff_t)n * g.sn;
       double h = hm->h[idx];
@@ -293,7 +296,7 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
       double wt[2] = { 1.0 - w, w };
       for (int q = 0; q < 2; q++) {
         if (!(wt[q] > 0)) continue;
-        float hh = rh[(size_t)sub * n + q], dd = rd[(size_t)sub * n + q];
+        float hh = rt[2 * ((size_t)sub * n + q)], dd = rt[2 * ((size_t)sub * n + q) + 1];
         if (!(dd > 0) || isnan(hh)) { wmiss += wt[q]; continue; }
         acc += wt[q] * ((double)hh - h) / (double)dd;
         wsum += wt[q];
@@ -341,6 +344,39 @@ static int horizon_cmp(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
+/* The distinct azimuths of the list, as degrees after `start` in [0, 360), increasing: *out
+ * (malloc'd, count entries at most). Returns how many, -1 when out of memory. */
+static int horizon_own_rel(const double *azimuths_deg, int count, double start, double **out) {
+  double *r = malloc((size_t)count * sizeof *r);
+  if (!r) return -1;
+  for (int i = 0; i < count; i++) r[i] = db_wrap360(azimuths_deg[i] - start);
+  qsort(r, (size_t)count, sizeof *r, horizon_cmp);
+  int q = 0;
+  for (int i = 0; i < count; i++)
+    if (q == 0 || r[i] - r[q - 1] > 1e-9) r[q++] = r[i];
+  *out = r;
+  return q;
+}
+
+/* The fewest of the own azimuths rel[0..n-1] (increasing) that keep every gap <= tolerance where
+ * a frame lies in it: greedily the farthest one within the tolerance, or the next one when none
+ * is (no frame lies in a wider gap between neighbours, so nothing is interpolated across it).
+ * The first and the last are always kept. Writes them to out (may be NULL); returns how many. */
+static int horizon_pick_own(const double *rel, int n, double tolerance_deg, double *out) {
+  if (n <= 0) return 0;
+  int k = 0, i = 0;
+  if (out) out[k] = rel[0];
+  k++;
+  while (i < n - 1) {
+    int j = i + 1;
+    while (j + 1 < n && rel[j + 1] - rel[i] <= tolerance_deg + 1e-9) j++;
+    if (out) out[k] = rel[j];
+    k++;
+    i = j;
+  }
+  return k;
+}
+
 void horizon_plan_make(const double *azimuths_deg, int count, double tolerance_deg, int width, int height,
                        horizon_plan *plan) {
   memset(plan, 0, sizeof *plan);
@@ -349,8 +385,6 @@ void horizon_plan_make(const double *azimuths_deg, int count, double tolerance_d
   if (!a) { snprintf(plan->reason, sizeof plan->reason, "out of memory planning"); return; }
   for (int i = 0; i < count; i++) a[i] = db_wrap360(azimuths_deg[i]);
   qsort(a, (size_t)count, sizeof *a, horizon_cmp);
-  int distinct = 1;
-  for (int i = 1; i < count; i++) distinct += a[i] - a[i - 1] > 1e-9;
   /* Smallest arc holding all azimuths: the complement of the largest gap between neighbours. */
   double gap = a[0] + 360.0 - a[count - 1];
   double start = a[0];
@@ -360,8 +394,16 @@ void horizon_plan_make(const double *azimuths_deg, int count, double tolerance_d
   plan->az_start_deg = start;
   plan->span_deg = 360.0 - gap;
   if (plan->span_deg < 1e-9) plan->span_deg = 0;
-  int k = plan->span_deg > 0 ? (int)ceil(plan->span_deg / tolerance_deg - 1e-9) + 1 : 1;
-  if (distinct < k) { k = distinct; plan->own_azimuths = 1; }
+  /* Evenly spaced: ceil(span / tolerance) + 1 (in double: a tiny tolerance overflows an int). */
+  double k_even = plan->span_deg > 0 ? ceil(plan->span_deg / tolerance_deg - 1e-9) + 1 : 1;
+  double *rel = NULL;
+  int distinct = horizon_own_rel(azimuths_deg, count, start, &rel);
+  if (distinct < 0) { snprintf(plan->reason, sizeof plan->reason, "out of memory planning"); return; }
+  int k_own = horizon_pick_own(rel, distinct, tolerance_deg, NULL);
+  free(rel);
+  int k;
+  if ((double)k_own <= k_even) { k = k_own; plan->own_azimuths = 1; }
+  else k = (int)k_even;
   plan->step_deg = k > 1 ? plan->span_deg / (k - 1) : 0; /* mean spacing when own_azimuths */
   plan->bytes = (size_t)k * (size_t)width * (size_t)height * sizeof(uint16_t);
   plan->count = k;
@@ -385,14 +427,10 @@ static daybake_status horizon_prepare(void *state, const daybake_heightmap *hm, 
   st->rel = db_alloc((size_t)st->plan.count, sizeof(double), err);
   if (!st->rel) { st->plan.count = 0; return DAYBAKE_E_NOMEM; }
   if (st->plan.own_azimuths) {
-    double *r = db_alloc((size_t)count, sizeof(double), err);
-    if (!r) { st->plan.count = 0; return DAYBAKE_E_NOMEM; }
-    for (int i = 0; i < count; i++) r[i] = db_wrap360(azimuths_deg[i] - st->plan.az_start_deg);
-    qsort(r, (size_t)count, sizeof *r, horizon_cmp);
-    int q = 0;
-    for (int i = 0; i < count; i++)
-      if (q == 0 || r[i] - st->rel[q - 1] > 1e-9) { if (q < st->plan.count) st->rel[q++] = r[i]; }
-    st->plan.count = q;
+    double *r = NULL;
+    int n = horizon_own_rel(azimuths_deg, count, st->plan.az_start_deg, &r);
+    if (n < 0) { st->plan.count = 0; return db_fail(err, DAYBAKE_E_NOMEM, "horizon: out of memory planning %d azimuths", count); }
+    st->plan.count = horizon_pick_own(r, n, opt->horizon_tolerance_deg, st->rel);
     free(r);
   } else {
     for (int q = 0; q < st->plan.count; q++) st->rel[q] = q * st->plan.step_deg;

@@ -15,14 +15,17 @@ typedef struct horizon_plan {
   double span_deg;     /* the azimuth range the day's sun covers (smallest arc holding them all) */
   double step_deg;     /* spacing between precomputed azimuths, <= the tolerance */
   int count;           /* number of precomputed azimuths K; 0 when falling back to per frame */
-  int own_azimuths;    /* 1: K = the day's own distinct azimuths (fewer than the tolerance needs:
-                          precomputing exactly those is less work and exact); 0: K evenly spaced */
+  int own_azimuths;    /* 1: K of the day's own distinct azimuths, the fewest that leave no gap
+                          wider than the tolerance with a frame inside it (all of them when the
+                          tolerance is below their spacing): those frames are exact; chosen when
+                          no more than evenly spaced ones; 0: K evenly spaced */
   size_t bytes;        /* memory the precompute needs (K * W * H * 2) */
   char reason[160];    /* why count is 0 ("" otherwise) */
 } horizon_plan;
 
 /* Plans the precompute for the given azimuths (degrees) on a width x height map:
- * K = min(ceil(span / tolerance) + 1, number of distinct azimuths). */
+ * K = min(ceil(span / tolerance) + 1, the own azimuths needed for that tolerance). A tolerance
+ * below the azimuths' smallest spacing (e.g. 1e-6) precomputes every distinct one. */
 void horizon_plan_make(const double *azimuths_deg, int count, double tolerance_deg, int width,
                        int height, horizon_plan *plan);
 

@@ -37,8 +37,29 @@ int main(void) {
   CHECK_NEAR(p.span_deg, 20, 1e-9);
   CHECK_NEAR(p.az_start_deg, 350, 1e-9);
   CHECK(p.count == 5); /* their own five */
+  /* At 10 degrees: 350, 0 and 10 of their own (as few as 3 evenly spaced ones, and exact). */
   horizon_plan_make(north, 5, 10.0, 64, 64, &p);
-  CHECK(p.count == 3 && !p.own_azimuths);
+  CHECK(p.count == 3 && p.own_azimuths);
+  /* A tolerance forces fewer than the frames: 94 azimuths 2.5 deg apart at 6 deg: every other one
+   * of their own would be 48, evenly spaced ceil(232.5 / 6) + 1 = 40, so 40 evenly spaced. */
+  static double fr[94];
+  for (int i = 0; i < 94; i++) fr[i] = 60 + 2.5 * i;
+  horizon_plan_make(fr, 94, 6.0, 64, 64, &p);
+  CHECK(p.count == 40 && !p.own_azimuths);
+  /* Uneven (dense mornings and evenings, sparse noon, as a real day): 20 frames 1 deg apart, 10
+   * frames 8 deg apart, 20 frames 1 deg apart; at 3 deg: 90, 93, ..., 108, 109, the ten sparse
+   * ones, 192, ..., 207, 209 = 25 of their own (no frame lies in a gap of 8), against
+   * ceil(119 / 3) + 1 = 41 evenly spaced. */
+  static double un[50];
+  int nu = 0;
+  for (int i = 0; i < 20; i++) un[nu++] = 90 + i;
+  for (int i = 1; i <= 10; i++) un[nu++] = 109 + 8 * i;
+  for (int i = 1; i <= 20; i++) un[nu++] = 189 + i;
+  horizon_plan_make(un, nu, 3.0, 64, 64, &p);
+  fprintf(stderr, "uneven day at 3 deg: K %d (own %d)\n", p.count, p.own_azimuths);
+  CHECK(p.own_azimuths && p.count == 25);
+  horizon_plan_make(un, nu, 1e-6, 64, 64, &p);
+  CHECK(p.own_azimuths && p.count == nu);
   /* Over the cap: falls back with a reason. */
   horizon_plan_make(dense, 401, 0.5, 16384, 16384, &p);
   CHECK(p.count == 0);
@@ -81,7 +102,7 @@ int main(void) {
    * up to the 16-bit angles; one between two of them up to the interpolation. */
   daybake_tracer *t = NULL;
   CHECK_OK(daybake_tracer_create(&hm, &oh, &t, &err), &err);
-  /* A day's frames 0.1 deg apart over 200..230: 61 evenly spaced azimuths (0.5 deg). */
+  /* A day's frames 0.1 deg apart over 200..230: 61 of them, 0.5 deg apart (as few as evenly spaced). */
   static double arc[301];
   for (int i = 0; i <= 300; i++) arc[i] = 200 + 0.1 * i;
   CHECK_OK(daybake_tracer_prepare(t, arc, 301, &err), &err);
