@@ -2,6 +2,7 @@
  * method's hard shadows and horizons, and the sun-disk visible fraction for soft shadows. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "trace/surface.h"
 #include "core/internal.h"
@@ -97,60 +98,129 @@ static inline double walk_next(walk *w) {
   return d1;
 }
 
+/* Blocks of level L along an axis of n cells. */
+static long blockmax_count(long n, int L) {
+  long B = (long)SURF_BLOCK << (3 * L);
+  return (n + B - 1) / B;
+}
+
 size_t surf_blockmax_bytes(int width, int height) {
-  size_t nbx = (size_t)width / SURF_BLOCK + 1, nbz = (size_t)height / SURF_BLOCK + 1;
-  return nbx * nbz * sizeof(float);
+  size_t total = 0;
+  for (int L = 0; L < SURF_BLOCK_LEVELS; L++)
+    total += (size_t)blockmax_count(width, L) * (size_t)blockmax_count(height, L) * sizeof(float);
+  return total;
 }
 
 daybake_status surf_blockmax_build(surf_blockmax *bm, const daybake_heightmap *hm, daybake_edge e,
                                    daybake_error *err) {
   long W = hm->width, H = hm->height;
+  memset(bm, 0, sizeof *bm);
   bm->ncx = e == DAYBAKE_EDGE_WRAP ? W : W - 1;
   bm->ncz = e == DAYBAKE_EDGE_WRAP ? H : H - 1;
-  bm->nbx = (bm->ncx + SURF_BLOCK - 1) / SURF_BLOCK;
-  bm->nbz = (bm->ncz + SURF_BLOCK - 1) / SURF_BLOCK;
-  bm->max = NULL;
-  if (bm->nbx <= 0 || bm->nbz <= 0) { bm->nbx = bm->nbz = 0; return DAYBAKE_OK; }
-  bm->max = db_alloc((size_t)bm->nbx * (size_t)bm->nbz, sizeof(float), err);
-  if (!bm->max) return DAYBAKE_E_NOMEM;
-  for (long bz = 0; bz < bm->nbz; bz++)
-    for (long bx = 0; bx < bm->nbx; bx++) {
-      float m = -INFINITY;
-      long i1 = (bx + 1) * SURF_BLOCK < bm->ncx ? (bx + 1) * SURF_BLOCK : bm->ncx;
-      long j1 = (bz + 1) * SURF_BLOCK < bm->ncz ? (bz + 1) * SURF_BLOCK : bm->ncz;
-      /* Corner samples of cells bx*B .. i1-1: columns bx*B .. i1 (wrapped for wrap). */
-      for (long j = bz * SURF_BLOCK; j <= j1; j++)
-        for (long i = bx * SURF_BLOCK; i <= i1; i++) {
-          double v = surf_sample(hm, e, i, j);
-          if (v > m) m = (float)v;
+  for (int k = 0; k < 4; k++) bm->edge_max[k] = -INFINITY;
+  for (long j = 0; j < H; j++) {
+    const float *row = hm->h + (size_t)j * (size_t)W;
+    if (row[0] > bm->edge_max[0]) bm->edge_max[0] = row[0];
+    if (row[W - 1] > bm->edge_max[1]) bm->edge_max[1] = row[W - 1];
+  }
+  for (long i = 0; i < W; i++) {
+    float a = hm->h[i], b = hm->h[(size_t)(H - 1) * (size_t)W + (size_t)i];
+    if (a > bm->edge_max[2]) bm->edge_max[2] = a;
+    if (b > bm->edge_max[3]) bm->edge_max[3] = b;
+  }
+  if (bm->ncx <= 0 || bm->ncz <= 0) return DAYBAKE_OK;
+  for (int L = 0; L < SURF_BLOCK_LEVELS; L++) {
+    surf_blockmax_level *lv = &bm->lv[L];
+    lv->nbx = blockmax_count(bm->ncx, L);
+    lv->nbz = blockmax_count(bm->ncz, L);
+    /* A level of one block (or fewer than two along both axes) skips no more than hmax does. */
+    if (L > 0 && lv->nbx < 2 && lv->nbz < 2) { lv->nbx = lv->nbz = 0; break; }
+    lv->max = db_alloc((size_t)lv->nbx * (size_t)lv->nbz, sizeof(float), err);
+    if (!lv->max) { surf_blockmax_free(bm); return DAYBAKE_E_NOMEM; }
+    bm->levels = L + 1;
+    if (L == 0) {
+      for (long bz = 0; bz < lv->nbz; bz++)
+        for (long bx = 0; bx < lv->nbx; bx++) {
+          float m = -INFINITY;
+          long i1 = (bx + 1) * SURF_BLOCK < bm->ncx ? (bx + 1) * SURF_BLOCK : bm->ncx;
+          long j1 = (bz + 1) * SURF_BLOCK < bm->ncz ? (bz + 1) * SURF_BLOCK : bm->ncz;
+          /* Corner samples of cells bx*B .. i1-1: columns bx*B .. i1 (wrapped for wrap). */
+          for (long j = bz * SURF_BLOCK; j <= j1; j++)
+            for (long i = bx * SURF_BLOCK; i <= i1; i++) {
+              double v = surf_sample(hm, e, i, j);
+              if (v > m) m = (float)v;
+            }
+          lv->max[bz * lv->nbx + bx] = m;
         }
-      bm->max[bz * bm->nbx + bx] = m;
+    } else {
+      /* The union of the 8 x 8 finer blocks' corner samples is exactly this block's. */
+      const surf_blockmax_level *fine = &bm->lv[L - 1];
+      for (long bz = 0; bz < lv->nbz; bz++)
+        for (long bx = 0; bx < lv->nbx; bx++) {
+          float m = -INFINITY;
+          for (long fz = bz * 8; fz < bz * 8 + 8 && fz < fine->nbz; fz++)
+            for (long fx = bx * 8; fx < bx * 8 + 8 && fx < fine->nbx; fx++) {
+              float v = fine->max[fz * fine->nbx + fx];
+              if (v > m) m = v;
+            }
+          lv->max[bz * lv->nbx + bx] = m;
+        }
     }
+  }
   return DAYBAKE_OK;
 }
 
 void surf_blockmax_free(surf_blockmax *bm) {
-  free(bm->max);
-  bm->max = NULL;
-  bm->nbx = bm->nbz = 0;
+  for (int L = 0; L < SURF_BLOCK_LEVELS; L++) {
+    free(bm->lv[L].max);
+    bm->lv[L].max = NULL;
+    bm->lv[L].nbx = bm->lv[L].nbz = 0;
+  }
+  bm->levels = 0;
 }
 
-/* The current cell's block, when the walk is inside the map (not frozen): its maximum, and where
- * (unfolded index units) it begins and ends along each axis. */
-static inline int walk_block(const walk *w, const surf_blockmax *bm, long W, long H, float *max,
+/* The current cell's block at level L, when the walk is inside the map (not frozen): its
+ * maximum, and where (unfolded index units) it begins and ends along each axis. */
+static inline int walk_block(const walk *w, const surf_blockmax *bm, int L, long W, long H, float *max,
                              long lo[2], long hi[2]) {
-  if (!bm || !bm->max || w->x.frozen || w->z.frozen) return 0;
+  if (!bm || L >= bm->levels || w->x.frozen || w->z.frozen) return 0;
+  const surf_blockmax_level *lv = &bm->lv[L];
+  const long B = (long)SURF_BLOCK << (3 * L);
   long cx = w->x.cell, cz = w->z.cell;
   long fx = cx >= 0 && cx < bm->ncx ? cx : surf_wrap_index(cx, W);
   long fz = cz >= 0 && cz < bm->ncz ? cz : surf_wrap_index(cz, H);
   if (fx >= bm->ncx || fz >= bm->ncz) return 0;
-  long bx = fx / SURF_BLOCK, bz = fz / SURF_BLOCK;
-  *max = bm->max[bz * bm->nbx + bx];
-  long lfx = bx * SURF_BLOCK, lfz = bz * SURF_BLOCK;
-  long hfx = lfx + SURF_BLOCK < bm->ncx ? lfx + SURF_BLOCK : bm->ncx;
-  long hfz = lfz + SURF_BLOCK < bm->ncz ? lfz + SURF_BLOCK : bm->ncz;
+  long bx = fx / B, bz = fz / B;
+  *max = lv->max[bz * lv->nbx + bx];
+  long lfx = bx * B, lfz = bz * B;
+  long hfx = lfx + B < bm->ncx ? lfx + B : bm->ncx;
+  long hfz = lfz + B < bm->ncz ? lfz + B : bm->ncz;
   lo[0] = cx - (fx - lfx); hi[0] = lo[0] + (hfx - lfx);
   lo[1] = cz - (fz - lfz); hi[1] = lo[1] + (hfz - lfz);
+  return 1;
+}
+
+/* The highest surface the rest of the walk can meet: the map's maximum, or past a clamped edge
+ * that edge line's (both edges: the corner sample, below both lines' maxima). */
+static inline double walk_surface_cap(const walk *w, const surf_blockmax *bm, double hmax) {
+  if (!bm || !(w->x.frozen | w->z.frozen)) return hmax;
+  double cap = hmax;
+  if (w->x.frozen) { double v = bm->edge_max[w->x.cell < 0 ? 0 : 1]; if (v < cap) cap = v; }
+  if (w->z.frozen) { double v = bm->edge_max[w->z.cell < 0 ? 2 : 3]; if (v < cap) cap = v; }
+  return cap;
+}
+
+/* The coarsest block holding the current cell that the ray at height rh clears (its bounds in
+ * lo, hi); 0 when it does not clear even the finest. */
+static inline int walk_clear_block(const walk *w, const surf_blockmax *bm, long W, long H, double rh,
+                                   long lo[2], long hi[2]) {
+  float bmax;
+  if (!walk_block(w, bm, 0, W, H, &bmax, lo, hi) || rh < (double)bmax) return 0;
+  for (int L = 1; L < SURF_BLOCK_LEVELS; L++) {
+    long l2[2], h2[2];
+    if (!walk_block(w, bm, L, W, H, &bmax, l2, h2) || rh < (double)bmax) break;
+    lo[0] = l2[0]; lo[1] = l2[1]; hi[0] = h2[0]; hi[1] = h2[1];
+  }
   return 1;
 }
 
@@ -203,11 +273,9 @@ int surf_ray_shadowed_accel(const daybake_heightmap *hm, daybake_edge e, const s
     double rh = r->h0 + r->tan_el * d0 + r->inv_2r * d0 * d0;
     if (rh >= hmax) return 0;
     if (!walk_axis_check(&w.x, hm->width, e) || !walk_axis_check(&w.z, hm->height, e)) return 0;
-    float bmax;
+    if (rh >= walk_surface_cap(&w, bm, hmax)) return 0;
     long lo[2], hi[2];
-    if (walk_block(&w, bm, hm->width, hm->height, &bmax, lo, hi) && rh >= (double)bmax) {
-      if (walk_skip_block(&w, lo, hi) > d0) continue;
-    }
+    if (walk_clear_block(&w, bm, hm->width, hm->height, rh, lo, hi) && walk_skip_block(&w, lo, hi) > d0) continue;
     double d1 = w.x.next < w.z.next ? w.x.next : w.z.next;
     if (d1 > d_max) d1 = d_max;
     if (d1 < d0) d1 = d0;
@@ -273,15 +341,15 @@ double surf_ray_horizon_accel(const daybake_heightmap *hm, daybake_edge e, const
     if ((tan_lo >= 0 || (r->inv_2r > 0 && 2 * r->inv_2r * d0 >= -tan_lo)) &&
         r->h0 + tan_lo * d0 + r->inv_2r * d0 * d0 >= hmax) return best;
     if (!walk_axis_check(&w.x, hm->width, e) || !walk_axis_check(&w.z, hm->height, e)) return best;
+    if ((tan_lo >= 0 || (r->inv_2r > 0 && 2 * r->inv_2r * d0 >= -tan_lo)) &&
+        r->h0 + tan_lo * d0 + r->inv_2r * d0 * d0 >= walk_surface_cap(&w, bm, hmax)) return best;
     /* A block whose maximum lies below the line of slope s = max(best, tan_lo) >= 0 from here on
      * holds no point with a larger slope (nor one that matters below tan_lo). */
-    float bmax;
     long lo[2], hi[2];
     double s_cut = best > tan_lo ? best : tan_lo;
-    if (s_cut >= 0 && walk_block(&w, bm, hm->width, hm->height, &bmax, lo, hi) &&
-        r->h0 + s_cut * d0 + r->inv_2r * d0 * d0 >= (double)bmax) {
-      if (walk_skip_block(&w, lo, hi) > d0) continue;
-    }
+    if (s_cut >= 0 && walk_clear_block(&w, bm, hm->width, hm->height, r->h0 + s_cut * d0 + r->inv_2r * d0 * d0, lo, hi) &&
+        walk_skip_block(&w, lo, hi) > d0)
+      continue;
     double d1 = w.x.next < w.z.next ? w.x.next : w.z.next;
     if (d1 > d_max) d1 = d_max;
     if (d1 < d0) d1 = d0;

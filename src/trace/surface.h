@@ -177,15 +177,28 @@ int surf_ray_shadowed(const daybake_heightmap *hm, daybake_edge e, const surf_ra
 double surf_ray_horizon(const daybake_heightmap *hm, daybake_edge e, const surf_ray *r,
                         double d_start, double d_max, double tan_lo, double tan_hi);
 
-/* Optional acceleration for the walks: the maximum sample of each block of SURF_BLOCK x SURF_BLOCK
- * cells inside the map. Where the ray (plus the curvature drop) is already above a block's maximum
- * it cannot dip below any patch of that block later, so the walk jumps to the block's exit: the
- * answer is unchanged (exact), only cells that cannot matter are skipped. */
+/* Optional acceleration for the walks: a pyramid of maxima over blocks of 8^(L+1) x 8^(L+1)
+ * cells inside the map (8, 64, 512, ...). Where the ray (plus the curvature drop) is already
+ * above a block's maximum it cannot dip below any patch of that block later, so the walk jumps to
+ * the block's exit: the answer is unchanged (exact), only cells that cannot matter are skipped.
+ * The coarse levels matter at low suns, where a ray takes hundreds of cells to rise above the
+ * relief; a walk tries a coarser block only after the ray clears the finer one, so it costs one
+ * lookup per cell where it runs close to the surface. */
 #define SURF_BLOCK 8
-typedef struct surf_blockmax {
-  long ncx, ncz; /* cells along x, z inside the map: W-1, H-1 (open, clamp) or W, H (wrap) */
+#define SURF_BLOCK_LEVELS 4
+typedef struct surf_blockmax_level {
   long nbx, nbz; /* blocks along x, z */
   float *max;    /* nbx * nbz maxima over the corner samples of each block's cells; -Inf if none */
+} surf_blockmax_level;
+typedef struct surf_blockmax {
+  long ncx, ncz; /* cells along x, z inside the map: W-1, H-1 (open, clamp) or W, H (wrap) */
+  int levels;    /* levels in use: block sizes SURF_BLOCK << (3 L), L < levels */
+  surf_blockmax_level lv[SURF_BLOCK_LEVELS];
+  /* Maxima of the edge lines: column 0, column W-1, row 0, row H-1. Past a clamped edge every
+   * patch is made of that line's samples, so a ray above its maximum there is lit: without this
+   * a ray leaving the map at a low sun walked the edge strip until it cleared the whole map's
+   * maximum (a few per cent of the walks, most of their time). */
+  float edge_max[4];
 } surf_blockmax;
 
 /* Builds the block maxima of hm under edge mode e (wrap: the last cell's corners wrap). */

@@ -1,5 +1,6 @@
 /* Tracer method "sweepfast": a lean one-step sweep (exact first cell, interpolated far field,
- * exact walks where that is marginal) in float, 4 samples at a time (SSE2): the fast method.
+ * exact walks where that is marginal) in float, 16, 8 or 4 samples at a time (AVX-512, AVX2 or
+ * SSE2, whichever the CPU has: the same bytes on all three): the fast method.
  *
  * The grid is seen as lines across the major axis (sweep_geom.h), processed from the sun side.
  * Each sample p keeps its shadow height H(p) = sup_{d>0} surface(d) - d tan(el) - d^2/2R along its
@@ -14,13 +15,15 @@
  * exact (H is not linear across rays, and interpolating it every step blurs it: 1.5% of samples
  * differ with linear weights, 0.8% with the Catmull-Rom weights used here); so where the far
  * estimate decides and lies within its own uncertainty of h(p) (a band of SF_TAU_SPREAD times the
- * two neighbours' disagreement, where their maxima are not in their first cell, plus
- * SF_TAU_METRES), the sample's ray is walked exactly (surface.c, block maxima) and H is bounded
- * by the answer. Measured: <= 0.10% (Mont Blanc) and <= 0.17% (Jacksboro) of sun-facing samples
- * differ from the reference at 2..70 deg, walks on ~1-3% of samples at low sun, none where the
- * far point lies on a sample (axes, diagonals). Soft shadows skip the walks.
+ * two neighbours' disagreement, where their maxima are not in their first cell, plus SF_TAU_BEND
+ * times the cubic and linear interpolations' disagreement, plus SF_TAU_METRES), the sample's ray
+ * is walked exactly (surface.c, block-maximum pyramid) and H is bounded by the answer. Measured:
+ * <= 0.099% (Mont Blanc) and <= 0.108% (Jacksboro) of sun-facing samples differ from the
+ * reference at 2..70 deg, walks on ~1-2.5% of samples at low sun, none where the far point lies on
+ * a sample (axes, diagonals). Soft shadows skip the walks. The walks are most of a low, off-axis
+ * frame's time (~0.7 us each, waiting on memory: a leaner line-frame walker, tried, was no faster).
  * Layout: lines must be contiguous to vectorise, so an x-major frame reads a transposed copy of
- * the heights kept by the tracer (4 bytes per sample) and writes its columns 16 at a time.
+ * the heights kept by the tracer (4 bytes per sample) and writes its columns SF_TILE at a time.
  * Parallel: threads own chunks of each line and wait only for their neighbours (as sweep.c);
  * every sample depends only on the previous line, so the bytes do not depend on the threads.
  * Edges: clamp and wrap start the sweep beyond the sun-side edge (as sweep.c does) and map minor
@@ -36,7 +39,7 @@
 #include <stdlib.h>
 #include <string.h>
 #ifdef __SSE2__
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 #include "trace/surface.h"
@@ -47,6 +50,8 @@
 /* Values below this are SF_NONE after interpolation and subtraction. */
 #define SF_NONE_BELOW (-1e29f)
 #define SF_MAX_EXTENSION_MAPS 8
+/* Columns of an x-major frame gathered before they are written out row by row. */
+#define SF_TILE 32
 
 typedef struct sf_state {
   float *ht;      /* transposed heights: ht[i * H + j] = h[j * W + i] (x-major frames) */
@@ -58,9 +63,9 @@ static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) 
   (void)opt;
   size_t n = (size_t)(width > height ? width : height);
   /* transposed heights, block maxima, the NaN line; per frame 11 padded lines (ring of (H, D),
-   * accumulators, result) and the 16-column tile of x-major frames */
+   * accumulators, result) and the column tile of x-major frames */
   return (size_t)width * (size_t)height * sizeof(float) + surf_blockmax_bytes(width, height) + n * sizeof(float) +
-         (11 * (n + 10) + 16 * n) * sizeof(float); /* lines padded by K + 4 = 5 a side */
+         (11 * (n + 10) + SF_TILE * n) * sizeof(float); /* lines padded by K + 4 = 5 a side */
 }
 
 static daybake_status sf_create(const daybake_heightmap *hm, const daybake_trace_options *opt, void **state,
@@ -103,11 +108,15 @@ static void sf_destroy(void *state) {
  * cost, so the checks of marginal samples do that job instead. */
 #define SF_NEAR_STEPS 1
 /* Marginal band of the far estimate (see sf_finish): SF_TAU_SPREAD * |H1 - H0| where either
- * neighbour's maximum lies beyond its own first cell, plus SF_TAU_METRES per 4356 m of relief.
- * Measured worst disagreement on the real DEMs: (1, 0): 0.19 / 0.28%, (1, 1): 0.15 / 0.25%,
- * (2, 0): 0.13 / 0.21%, (2, 1): 0.10 / 0.17% (Mont Blanc / Jacksboro). */
-#define SF_TAU_SPREAD 2.0
-#define SF_TAU_METRES 1.0
+ * neighbour's maximum lies beyond its own first cell, plus SF_TAU_BEND * |cubic - linear| (how far
+ * H bends between the rays: where neighbouring rays see different casters the two interpolations
+ * part, where H is merely steep across rays they agree), plus SF_TAU_METRES per 4356 m of relief.
+ * Measured worst disagreement on the real DEMs (Mont Blanc / Jacksboro) and walks per frame at
+ * 4096^2, 290 deg, 10 deg: (2, 0, 1): 0.097 / 0.172%, 241k walks; (1, 2, 0.5): 0.114 / 0.130%,
+ * 186k; (1, 3, 0.5): 0.099 / 0.108%, 199k; (0.75, 2.5, 0.5): 0.128 / 0.158%, 173k. */
+#define SF_TAU_SPREAD 1.0
+#define SF_TAU_BEND 3.0
+#define SF_TAU_METRES 0.5
 #define SF_D_FAR 1.0f
 #define SF_MAX_PIECES (2 * SF_NEAR_STEPS)
 
@@ -129,7 +138,7 @@ typedef struct sf_frame {
   float rise, curv;    /* per step, per step^2 */
   float far_rise, far_curv_a, far_curv_b; /* K rise; drop K^2 curv + 2 K curv D */
   float inv_l, tan_el;
-  float tau_a, tau_b;  /* marginal band: tau_a * |H1 - H0| + tau_b metres */
+  float tau_a, tau_b, tau_c; /* marginal band: tau_a |H1 - H0| + tau_c |cubic - linear| + tau_b metres */
   float d_far;
 } sf_frame;
 
@@ -221,89 +230,138 @@ static inline void sf_finish(const sf_frame *f, float z0, float best, float bu, 
   /* Marginal: the far estimate decides and lies within its own uncertainty of the sample. */
   const float dh = h1 - h0, spread0 = dh > 0.0f ? dh : -dh;
   const float spread = (d0 > f->d_far) | (d1 > f->d_far) ? spread0 : 0.0f;
-  const float margin = f->tau_a * spread + f->tau_b;
+  const float bend0 = hc - hl, bend = cub_ok ? (bend0 > 0.0f ? bend0 : -bend0) : spread0;
+  const float margin = f->tau_a * spread + f->tau_c * bend + f->tau_b;
   const float gap = far - z0;
   *Mo = ok & !near_shadow & (gap < margin) & (gap > -margin) ? 1.0f : 0.0f;
 }
 
 
+/* The vectorised line update, once per instruction set (sweep_fast_line.h). SSE2 and AVX2 keep
+ * masks in vectors (AVX2 selects with blendv), AVX-512 in mask registers. */
 #ifdef __SSE2__
-static inline __m128 sf_sel(__m128 m, __m128 a, __m128 b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); }
-static inline __m128 sf_abs(__m128 a) { return _mm_andnot_ps(_mm_set1_ps(-0.0f), a); }
-/* The K = 1 hard-shadow line update, 4 samples at a time: the same arithmetic as
- * sf_piece_max (one piece, u in (0, 1]) followed by sf_finish, in the same order. */
-static int sf_line_sse(const sf_frame *f, int n0, int n1, const float *z, const float *za, const float *zb,
-                       const float *zab, const float *hp, const float *dp, float *Ho, float *Do, float *Vo,
-                       float *Mo) {
-  const __m128 tt = _mm_set1_ps(f->tt), rise = _mm_set1_ps(f->rise), curv = _mm_set1_ps(f->curv);
-  const __m128 none = _mm_set1_ps(SF_NONE), none_below = _mm_set1_ps(SF_NONE_BELOW), zero = _mm_setzero_ps();
-  const __m128 one = _mm_set1_ps(1.0f), two = _mm_set1_ps(2.0f), mone = _mm_set1_ps(-1.0f);
-  const __m128 w = _mm_set1_ps(f->w), cm1 = _mm_set1_ps(f->cm1), c0w = _mm_set1_ps(f->c0), c1w = _mm_set1_ps(f->c1),
-               c2w = _mm_set1_ps(f->c2);
-  const __m128 far_rise = _mm_set1_ps(f->far_rise), fca = _mm_set1_ps(f->far_curv_a), fcb = _mm_set1_ps(f->far_curv_b);
-  const __m128 ta = _mm_set1_ps(f->tau_a), tb = _mm_set1_ps(f->tau_b), dfar = _mm_set1_ps(f->d_far);
-  const __m128 kk = _mm_set1_ps((float)f->K);
-  int n = n0;
-  for (; n + 4 <= n1; n += 4) {
-    const __m128 Z = _mm_loadu_ps(z + n), ZA = _mm_loadu_ps(za + n), ZB = _mm_loadu_ps(zb + n), ZAB = _mm_loadu_ps(zab + n);
-    const __m128 A = _mm_sub_ps(ZA, Z), B = _mm_sub_ps(ZB, Z);
-    const __m128 G = _mm_add_ps(_mm_sub_ps(_mm_sub_ps(Z, ZA), ZB), ZAB);
-    const __m128 c1s = _mm_add_ps(A, _mm_mul_ps(B, tt));
-    const __m128 c1 = _mm_sub_ps(c1s, rise);
-    const __m128 c2 = _mm_sub_ps(_mm_mul_ps(G, tt), curv);
-    /* c0 = 0 at the sample: vb = c0 + (c1 + c2 ub) ub with ub = 1 */
-    const __m128 vb = _mm_add_ps(c1, c2);
-    const __m128 neg = _mm_cmplt_ps(c2, zero);
-    const __m128 den = sf_sel(neg, c2, mone);
-    const __m128 uv0 = _mm_div_ps(_mm_sub_ps(zero, c1), _mm_mul_ps(two, den));
-    const __m128 uv = sf_sel(_mm_cmpgt_ps(uv0, zero), sf_sel(_mm_cmplt_ps(uv0, one), uv0, one), one);
-    const __m128 vv = sf_sel(neg, _mm_mul_ps(_mm_add_ps(c1, _mm_mul_ps(c2, uv)), uv), none);
-    const __m128 vbest = _mm_cmpgt_ps(vv, vb);
-    __m128 best = sf_sel(vbest, vv, vb);
-    const __m128 bu = sf_sel(vbest, uv, one);
-    const __m128 ok = _mm_and_ps(_mm_and_ps(_mm_cmpord_ps(Z, Z), _mm_cmpord_ps(ZA, ZA)),
-                                 _mm_and_ps(_mm_cmpord_ps(ZB, ZB), _mm_cmpord_ps(ZAB, ZAB)));
-    best = sf_sel(ok, best, none);
-    /* sf_finish */
-    const __m128 zok = _mm_cmpord_ps(Z, Z);
-    const __m128 nsh = _mm_cmpgt_ps(best, zero);
-    const __m128 near_h = sf_sel(zok, _mm_add_ps(Z, sf_sel(nsh, best, zero)),
-                                 sf_sel(_mm_cmpgt_ps(best, none_below), Z, none));
-    const __m128 near_u = sf_sel(nsh, bu, zero);
-    const __m128 Hm1 = _mm_loadu_ps(hp + n - 1), H0 = _mm_loadu_ps(hp + n), H1 = _mm_loadu_ps(hp + n + 1),
-                 H2 = _mm_loadu_ps(hp + n + 2);
-    const __m128 D0 = _mm_loadu_ps(dp + n), D1 = _mm_loadu_ps(dp + n + 1);
-    const __m128 hl = _mm_add_ps(H0, _mm_mul_ps(w, _mm_sub_ps(H1, H0)));
-    const __m128 hc = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(cm1, Hm1), _mm_mul_ps(c0w, H0)), _mm_mul_ps(c1w, H1)),
-                                 _mm_mul_ps(c2w, H2));
-    const __m128 cub_ok = _mm_and_ps(_mm_and_ps(_mm_cmpgt_ps(Hm1, none_below), _mm_cmpgt_ps(H0, none_below)),
-                                     _mm_and_ps(_mm_cmpgt_ps(H1, none_below), _mm_cmpgt_ps(H2, none_below)));
-    const __m128 hi = sf_sel(cub_ok, hc, hl);
-    const __m128 di = _mm_add_ps(D0, _mm_mul_ps(w, _mm_sub_ps(D1, D0)));
-    const __m128 far = _mm_sub_ps(_mm_sub_ps(_mm_sub_ps(hi, far_rise), fca), _mm_mul_ps(fcb, di));
-    const __m128 fw = _mm_cmpgt_ps(far, near_h);
-    _mm_storeu_ps(Ho + n, sf_sel(fw, far, sf_sel(zok, near_h, none)));
-    _mm_storeu_ps(Do + n, sf_sel(fw, _mm_add_ps(kk, di), near_u));
-    const __m128 fsh = _mm_cmpgt_ps(far, Z);
-    _mm_storeu_ps(Vo + n, _mm_and_ps(_mm_andnot_ps(_mm_or_ps(nsh, fsh), zok), one));
-    const __m128 spread = sf_sel(_mm_or_ps(_mm_cmpgt_ps(D0, dfar), _mm_cmpgt_ps(D1, dfar)), sf_abs(_mm_sub_ps(H1, H0)), zero);
-    const __m128 margin = _mm_add_ps(_mm_mul_ps(ta, spread), tb);
-    const __m128 gap = sf_abs(_mm_sub_ps(far, Z));
-    _mm_storeu_ps(Mo + n, _mm_and_ps(_mm_andnot_ps(nsh, _mm_and_ps(zok, _mm_cmplt_ps(gap, margin))), one));
-  }
-  return n;
-}
+#define SF_VEC 1
+#define SFL_NAME sf_line_sse2
+#define SFL_ATTR
+#define SFL_V __m128
+#define SFL_M __m128
+#define SFL_N 4
+#define SFL_SET1 _mm_set1_ps
+#define SFL_LOAD _mm_loadu_ps
+#define SFL_STORE _mm_storeu_ps
+#define SFL_ADD _mm_add_ps
+#define SFL_SUB _mm_sub_ps
+#define SFL_MUL _mm_mul_ps
+#define SFL_DIV _mm_div_ps
+#define SFL_ABS(a) _mm_andnot_ps(_mm_set1_ps(-0.0f), (a))
+#define SFL_ZERO _mm_setzero_ps
+#define SFL_LT _mm_cmplt_ps
+#define SFL_GT _mm_cmpgt_ps
+#define SFL_ORD _mm_cmpord_ps
+#define SFL_MAND _mm_and_ps
+#define SFL_MOR _mm_or_ps
+#define SFL_MANDNOT _mm_andnot_ps
+#define SFL_SEL(m, a, b) _mm_or_ps(_mm_and_ps((m), (a)), _mm_andnot_ps((m), (b)))
+#define SFL_ONES(m, one) _mm_and_ps((m), (one))
+#define SFL_MZERO _mm_setzero_ps
+#define SFL_ANY(m) (_mm_movemask_ps(m) != 0)
+#include "trace/sweep_fast_line.h"
+
+#if defined(__GNUC__) && defined(__x86_64__)
+/* Wider kernels without FMA: more lanes, the same roundings. */
+#define SF_WIDE 1
+#define SFL_NAME sf_line_avx2
+#define SFL_ATTR __attribute__((target("avx2")))
+#define SFL_V __m256
+#define SFL_M __m256
+#define SFL_N 8
+#define SFL_SET1 _mm256_set1_ps
+#define SFL_LOAD _mm256_loadu_ps
+#define SFL_STORE _mm256_storeu_ps
+#define SFL_ADD _mm256_add_ps
+#define SFL_SUB _mm256_sub_ps
+#define SFL_MUL _mm256_mul_ps
+#define SFL_DIV _mm256_div_ps
+#define SFL_ABS(a) _mm256_andnot_ps(_mm256_set1_ps(-0.0f), (a))
+#define SFL_ZERO _mm256_setzero_ps
+#define SFL_LT(a, b) _mm256_cmp_ps((a), (b), _CMP_LT_OQ)
+#define SFL_GT(a, b) _mm256_cmp_ps((a), (b), _CMP_GT_OQ)
+#define SFL_ORD(a, b) _mm256_cmp_ps((a), (b), _CMP_ORD_Q)
+#define SFL_MAND _mm256_and_ps
+#define SFL_MOR _mm256_or_ps
+#define SFL_MANDNOT _mm256_andnot_ps
+#define SFL_SEL(m, a, b) _mm256_blendv_ps((b), (a), (m))
+#define SFL_ONES(m, one) _mm256_and_ps((m), (one))
+#define SFL_MZERO _mm256_setzero_ps
+#define SFL_ANY(m) (_mm256_movemask_ps(m) != 0)
+#include "trace/sweep_fast_line.h"
+
+#define SFL_NAME sf_line_avx512
+#define SFL_ATTR __attribute__((target("avx512f")))
+#define SFL_V __m512
+#define SFL_M __mmask16
+#define SFL_N 16
+#define SFL_SET1 _mm512_set1_ps
+#define SFL_LOAD _mm512_loadu_ps
+#define SFL_STORE _mm512_storeu_ps
+#define SFL_ADD _mm512_add_ps
+#define SFL_SUB _mm512_sub_ps
+#define SFL_MUL _mm512_mul_ps
+#define SFL_DIV _mm512_div_ps
+#define SFL_ABS _mm512_abs_ps
+#define SFL_ZERO _mm512_setzero_ps
+#define SFL_LT(a, b) _mm512_cmp_ps_mask((a), (b), _CMP_LT_OQ)
+#define SFL_GT(a, b) _mm512_cmp_ps_mask((a), (b), _CMP_GT_OQ)
+#define SFL_ORD(a, b) _mm512_cmp_ps_mask((a), (b), _CMP_ORD_Q)
+#define SFL_MAND(a, b) ((__mmask16)((a) & (b)))
+#define SFL_MOR(a, b) ((__mmask16)((a) | (b)))
+#define SFL_MANDNOT(a, b) ((__mmask16)(~(a) & (b)))
+#define SFL_SEL(m, a, b) _mm512_mask_blend_ps((m), (b), (a))
+#define SFL_ONES(m, one) _mm512_maskz_mov_ps((m), (one))
+#define SFL_MZERO() ((__mmask16)0)
+#define SFL_ANY(m) ((m) != 0)
+#include "trace/sweep_fast_line.h"
+#endif
 #endif
 
-#define SF_TILE 16
-/* Writes the gathered columns [lo, hi] of column block blk for rows [n0, n1). */
-static void sf_tile_flush(const float *tile, int nn, long blk, int lo, int hi, int n0, int n1, float *vis, int W) {
+static int sf_max_isa = 3;
+void trace_sweepfast_set_max_isa(int level) { sf_max_isa = level; }
+
+/* The widest kernel this CPU runs (and sf_max_isa allows): 3 AVX-512, 2 AVX2, 1 SSE2 or none. */
+static int sf_isa(void) {
+#ifdef SF_WIDE
+  if (sf_max_isa >= 3 && __builtin_cpu_supports("avx512f")) return 3;
+  if (sf_max_isa >= 2 && __builtin_cpu_supports("avx2")) return 2;
+#endif
+  return 1;
+}
+
+/* The tile is sample-major (SF_TILE columns per sample, two cache lines): storing a column is a
+ * stride-128-byte walk and a flush copies whole lines. (Column-major with a 2^k-sample stride made
+ * every flush read 16 addresses of one L1 set.) */
+static void sf_tile_flush(const float *tile, long blk, int lo, int hi, int n0, int n1, float *vis, int W) {
   if (blk < 0 || hi < lo) return;
   const long base = blk * SF_TILE;
-  for (int n = n0; n < n1; n++) {
-    float *row = vis + (size_t)n * (size_t)W;
-    for (int c = lo; c <= hi; c++) row[c] = tile[(size_t)(c - base) * (size_t)nn + (size_t)n];
+  const int len = hi - lo + 1;
+  if (len == SF_TILE) {
+    /* A full block is one cache line per row, each in another page: streaming stores skip reading
+     * the line before writing it (the reads, not the writes, made this a quarter of an x-major
+     * frame), where the row is aligned for them. */
+    for (int n = n0; n < n1; n++) {
+      float *restrict dst = vis + (size_t)n * (size_t)W + lo;
+      const float *restrict src = tile + (size_t)n * SF_TILE;
+#ifdef __SSE2__
+      if (((uintptr_t)dst & 15) == 0) {
+        for (int c = 0; c < SF_TILE; c += 4) _mm_stream_ps(dst + c, _mm_loadu_ps(src + c));
+        continue;
+      }
+#endif
+      for (int c = 0; c < SF_TILE; c++) dst[c] = src[c];
+    }
+    return;
   }
+  for (int n = n0; n < n1; n++)
+    memcpy(vis + (size_t)n * (size_t)W + lo, tile + (size_t)n * SF_TILE + (size_t)(lo - base), (size_t)len * sizeof(float));
 }
 
 static long sf_extension_steps(const daybake_heightmap *hm, const sweep_geom *g, const daybake_trace_options *opt,
@@ -345,10 +403,11 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
     fr.tau_a = (float)SF_TAU_SPREAD;
     fr.d_far = SF_D_FAR;
     fr.tau_b = (float)(SF_TAU_METRES * relief_scale);
+    fr.tau_c = (float)SF_TAU_BEND;
     /* The ray's point one step away lies on a sample (on an axis or a diagonal): the far field
      * is then not interpolated and needs no check. */
     /* (w rounds to 1 in float where t = 1 - 1e-16 at 45 degrees: the weights are then (0, 0, 1, 0).) */
-    if (fr.w == 0.0f || fr.w == 1.0f) { fr.tau_a = 0.0f; fr.tau_b = -1.0f; }
+    if (fr.w == 0.0f || fr.w == 1.0f) { fr.tau_a = 0.0f; fr.tau_c = 0.0f; fr.tau_b = -1.0f; }
   }
   const surf_blockmax *bm = &st->bm;
 
@@ -374,6 +433,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
 
   float *tile = g.x_major ? db_alloc((size_t)SF_TILE * (size_t)nn, sizeof(float), err) : NULL;
   if (g.x_major && !tile) { free(buf); return DAYBAKE_E_NOMEM; }
+  const int isa = sf_isa();
   int nthreads = omp_get_max_threads();
   if (nthreads > nn / 256) nthreads = nn / 256 > 1 ? nn / 256 : 1;
   int *progress = db_calloc((size_t)nthreads, sizeof(int), err);
@@ -434,11 +494,22 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
           sf_finish(&fr, z0, best, bu, bs, hv[0], hv[1], hv[2], hv[3], dv[0], dv[1], &Hc[n], &Dc[n], &V[n], &Bs[n], &M[n]);
         }
       }
-      int v_from = v_lo;
-#ifdef __SSE2__
-      if (K == 1 && !soft && fr.np == 1)
-        v_from = sf_line_sse(&fr, v_lo, v_hi, L0, Ls[1], L0 + fr.st, Ls[1] + fr.st, Hp + fr.o, Dp + fr.o, Hc, Dc, V, M);
+      int v_from = v_lo, any_marginal = 0;
+#ifdef SF_VEC
+      if (K == 1 && !soft && fr.np == 1) {
+#ifdef SF_WIDE
+        if (isa >= 3)
+          v_from = sf_line_avx512(&fr, v_from, v_hi, L0, Ls[1], L0 + fr.st, Ls[1] + fr.st, Hp + fr.o, Dp + fr.o, Hc, Dc, V,
+                                  M, &any_marginal);
+        if (isa >= 2)
+          v_from = sf_line_avx2(&fr, v_from, v_hi, L0, Ls[1], L0 + fr.st, Ls[1] + fr.st, Hp + fr.o, Dp + fr.o, Hc, Dc, V, M,
+                                &any_marginal);
 #endif
+        v_from = sf_line_sse2(&fr, v_from, v_hi, L0, Ls[1], L0 + fr.st, Ls[1] + fr.st, Hp + fr.o, Dp + fr.o, Hc, Dc, V, M,
+                              &any_marginal);
+      }
+#endif
+      const int v_done = v_from; /* [v_lo, v_done) is vectorised and has told any_marginal */
       /* Interior: pieces outer, samples inner (vectorised). */
       for (int n = v_from; n < v_hi; n++) { Bv[n] = SF_NONE; Bu[n] = 0.0f; Bs[n] = SF_NONE; }
       for (int q = 0; q < fr.np; q++) {
@@ -488,7 +559,15 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
           sf_finish(&fr, L0[n], Bv[n], Bu[n], ss[n], hp[n - 1], hp[n], hp[n + 1], hp[n + 2],
                     dp[n], dp[n + 1], &Hc[n], &Dc[n], &vv[n], &ss[n], &M[n]);
       }
-      if (in_map && !soft && fr.tau_a >= 0) {
+      /* Walks only where the band is open and some sample of the chunk fell in it. */
+      const int checks = in_map && !soft && fr.tau_b >= 0;
+      if (checks) {
+        for (int n = n_begin; n < n_end && !any_marginal; n++) {
+          if (n == v_lo) n = v_done;
+          if (n < n_end && M[n] > 0.0f) any_marginal = 1;
+        }
+      }
+      if (checks && any_marginal) {
         for (int n = n_begin; n < n_end; n++) {
           if (!(M[n] > 0.0f)) continue;
           surf_ray r;
@@ -509,19 +588,23 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
           }
         }
         if (g.x_major) {
-          /* Columns are gathered SF_TILE at a time and written row by row (one cache line each). */
+          /* Columns are gathered SF_TILE at a time and written row by row (two cache lines each). */
           long blk = mv / SF_TILE;
-          if (blk != tile_blk) { sf_tile_flush(tile, nn, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W); tile_blk = blk; tile_lo = (int)mv; tile_hi = (int)mv; }
+          if (blk != tile_blk) { sf_tile_flush(tile, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W); tile_blk = blk; tile_lo = (int)mv; tile_hi = (int)mv; }
           if ((int)mv < tile_lo) tile_lo = (int)mv;
           if ((int)mv > tile_hi) tile_hi = (int)mv;
-          memcpy(tile + (size_t)(mv - blk * SF_TILE) * (size_t)nn + n_begin, V + n_begin, (size_t)(n_end - n_begin) * sizeof(float));
+          float *col = tile + (size_t)(mv - blk * SF_TILE);
+          for (int n = n_begin; n < n_end; n++) col[(size_t)n * SF_TILE] = V[n];
         } else {
           memcpy(visibility + (size_t)mv * (size_t)W + n_begin, V + n_begin, (size_t)(n_end - n_begin) * sizeof(float));
         }
       }
       sweep_publish_line(progress, me, k);
     }
-    if (g.x_major) sf_tile_flush(tile, nn, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W);
+    if (g.x_major) sf_tile_flush(tile, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W);
+#ifdef __SSE2__
+    _mm_sfence(); /* the streamed rows are complete before the frame is returned */
+#endif
   }
   free(progress);
   free(buf);

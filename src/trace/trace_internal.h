@@ -40,4 +40,10 @@ extern const trace_method_ops trace_sweep_ops;
 extern const trace_method_ops trace_horizon_ops;
 extern const trace_method_ops trace_sweepfast_ops;
 
+/* sweepfast's widest vector kernel: 3 = AVX-512 where the CPU has it (the default), 2 = at most
+ * AVX2, 1 = SSE2 only.
+ * The bytes are the same either way (tests/trace/test_sweepfast_isa.c); this exists for that test
+ * and for timing the two. Process-wide: not to be changed while frames are traced. */
+void trace_sweepfast_set_max_isa(int level);
+
 #endif

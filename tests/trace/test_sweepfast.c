@@ -1,15 +1,57 @@
 /* Method sweepfast against the exact reference: both real DEMs (cropped to keep the test fast)
  * at low and high sun, on and off the axes, soft shadows, curvature, clamp/wrap edges, and the
- * same bytes whatever the thread count. Bounds: <= 0.3% of sun-facing samples on the crops
- * (measured <= 0.17% on the full DEMs, 2..70 deg, README tables). */
+ * same bytes whatever the thread count or vector width (SSE2, AVX2, AVX-512). Bounds: <= 0.3% of
+ * sun-facing samples on the crops (measured <= 0.11% on the full DEMs, 2..70 deg, README tables). */
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE
 #include <omp.h>
 #include <time.h>
 
 #include "trace_scenes.h"
+#include "trace/trace_internal.h"
+
+/* Every kernel width the CPU has gives the SSE2 kernel's bytes: generated relief at low and high,
+ * on- and off-axis suns (walks included), under each edge mode. */
+static void check_vector_widths(void) {
+  daybake_terrain_options to;
+  daybake_terrain_options_default(&to);
+  to.cell_size = 30.0;
+  to.height_scale = 2000.0;
+  daybake_heightmap hm;
+  daybake_error err;
+  CHECK_OK(daybake_heightmap_generate(301, 257, 7, &to, &hm, &err), &err);
+  const size_t n = (size_t)hm.width * (size_t)hm.height;
+  float *base = malloc(n * sizeof(float)), *wide = malloc(n * sizeof(float));
+  const double azs[] = {90, 135, 213.7, 290, 17}, els[] = {2, 10, 45};
+  const daybake_edge edges[] = {DAYBAKE_EDGE_OPEN, DAYBAKE_EDGE_CLAMP, DAYBAKE_EDGE_WRAP};
+  int compared = 0;
+  for (int level = 2; level <= 3; level++) {
+    if (level == 2 && !__builtin_cpu_supports("avx2")) continue;
+    if (level == 3 && !__builtin_cpu_supports("avx512f")) continue;
+    for (int ie = 0; ie < 3; ie++)
+      for (int ia = 0; ia < 5; ia++)
+        for (int ee = 0; ee < 3; ee++) {
+          daybake_trace_options o = scene_options(DAYBAKE_METHOD_SWEEPFAST, edges[ee]);
+          trace_sweepfast_set_max_isa(1);
+          CHECK(scene_trace(&hm, &o, azs[ia], els[ie], base) == DAYBAKE_OK);
+          trace_sweepfast_set_max_isa(level);
+          CHECK(scene_trace(&hm, &o, azs[ia], els[ie], wide) == DAYBAKE_OK);
+          if (memcmp(base, wide, n * sizeof(float)) != 0) {
+            fprintf(stderr, "kernel level %d differs from SSE2 at az %g el %g edge %d\n", level, azs[ia], els[ie], (int)edges[ee]);
+            CHECK(0);
+          }
+          compared++;
+        }
+  }
+  trace_sweepfast_set_max_isa(3);
+  if (!compared) printf("note: this CPU has neither AVX2 nor AVX-512: only the SSE2 kernel runs\n");
+  free(base);
+  free(wide);
+  daybake_heightmap_free(&hm);
+}
 
 int main(void) {
+  check_vector_widths();
   scene_check_method_on_dems(DAYBAKE_METHOD_SWEEPFAST, 0.3, 0.012);
   /* Working memory: a transposed copy of the heights (4 B per sample) plus a few lines. */
   size_t b = daybake_tracer_bytes(DAYBAKE_METHOD_SWEEPFAST, 4096, 4096, NULL);
