@@ -81,10 +81,15 @@ target_link_libraries(daybake_terrain PUBLIC OpenMP::OpenMP_CXX)
 add_library(daybake INTERFACE)
 target_link_libraries(daybake INTERFACE daybake_scene)
 
+# The CLI: its commands as a library (so that tests/cli can link them), main.c as the program.
 file(GLOB _cli_src CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/cli/*.c")
-add_executable(daybake_cli ${_cli_src})
+list(REMOVE_ITEM _cli_src "${CMAKE_SOURCE_DIR}/src/cli/main.c")
+add_library(daybake_clicmd STATIC ${_cli_src})
+target_link_libraries(daybake_clicmd PUBLIC daybake_scene)
+target_compile_definitions(daybake_clicmd PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(daybake_cli "${CMAKE_SOURCE_DIR}/src/cli/main.c")
 set_target_properties(daybake_cli PROPERTIES OUTPUT_NAME daybake RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
-target_link_libraries(daybake_cli PRIVATE daybake_scene)
+target_link_libraries(daybake_cli PRIVATE daybake_clicmd)
 target_compile_definitions(daybake_cli PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 install(TARGETS daybake_cli RUNTIME DESTINATION bin)

@@ -9,7 +9,7 @@ set(_stage_libs
   color daybake_color
   encode daybake_encode
   scene daybake_scene
-  cli daybake_scene
+  cli daybake_clicmd
   bench daybake_scene)
 
 add_library(daybake_testutil INTERFACE)

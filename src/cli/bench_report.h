@@ -44,6 +44,26 @@ int bench_report_plot_path_ok(const char *path);
 /* bench_report_svg or bench_report_png by path's extension; any other is DAYBAKE_E_INVALID,
  * naming path. */
 daybake_status bench_report_plot(const bench_report *rep, const char *path, daybake_error *err);
+/* The scatter is laid out once (bench_plot_paint) and drawn through a painter, so the SVG and
+ * the PNG show the same axes, ticks, labels and points. Coordinates are pixels from the top
+ * left; text sits on its baseline at (x, y); colours are "#rrggbb". */
+typedef enum plot_anchor { PLOT_START, PLOT_MIDDLE, PLOT_END } plot_anchor;
+typedef struct plot_painter {
+  void *ctx;
+  void (*line)(void *ctx, double x0, double y0, double x1, double y1, const char *colour);
+  void (*frame)(void *ctx, double x, double y, double w, double h, const char *colour);
+  /* vertical: turned 90 degrees counter-clockwise about (x, y), reading upwards */
+  void (*text)(void *ctx, double x, double y, int size, plot_anchor anchor, int vertical,
+               const char *colour, const char *text);
+  /* tip: what the point is (a tooltip where the format has them) */
+  void (*marker)(void *ctx, double cx, double cy, double r, const char *colour, const char *tip);
+} plot_painter;
+
+enum { PLOT_W = 860, PLOT_H = 560 };
+
+/* Lays the scatter out (disagreement % against time per frame, both log) and draws it through p. */
+void bench_plot_paint(const bench_report *rep, const plot_painter *p);
+
 void bench_report_free(bench_report *rep);
 
 #endif

@@ -28,7 +28,7 @@ static void bench_usage(FILE *f) {
   fputs("usage: daybake bench [--heightmap FILE --cell-size M [--cell-size-y M] [--height-scale S]\n"
         "                      [--height-offset O] | --size N [--relief M]] [--methods LIST]\n"
         "                      [--elevations LIST] [--azimuths LIST] [--repeat N] [--soft] [--day]\n"
-        "                      [--horizon-tolerances LIST] [--json FILE] [--plot FILE.svg] [--threads N]\n"
+        "                      [--horizon-tolerances LIST] [--json FILE] [--plot FILE.svg|.png] [--threads N]\n"
         "                      [--ref-rows N]\n"
         "       daybake bench --models [...]   (effect of each optional model, see --models --help)\n"
         "Times each tracer method per frame (median of --repeat runs) and compares it with the exact\n"
@@ -47,7 +47,9 @@ static void bench_usage(FILE *f) {
         "                   e.g. 0,1,2.5,5,10; 0 = every frame's own azimuth), rows named\n"
         "                   \"horizon tol=T K=N (day)\" with N the azimuths precomputed\n"
         "  --ref-rows N     rows the reference runs on for maps over 1024^2 (default 128; 0 = all)\n"
-        "  --threads N      OpenMP threads (default: all)\n", f);
+        "  --threads N      OpenMP threads (default: all)\n"
+        "  --json FILE      every row as JSON\n"
+        "  --plot FILE      error against time per frame (log-log), .svg or .png (860x560)\n", f);
 }
 
 /* Splits a comma list and hands each item to `item`; returns the count, -1 on an empty, overlong
@@ -194,7 +196,7 @@ int cmd_bench(int argc, char **argv) {
     else if (strcmp(a, "--ref-rows") == 0) { NEED_VALUE(); if (cli_parse_int(v, &ref_rows) || ref_rows < 0) { cli_error("bench: --ref-rows '%s' is not a count", v); return 2; } }
     else if (strcmp(a, "--horizon-tolerances") == 0) { NEED_VALUE(); if ((ntol = bench_parse_list(v, tols, 64)) <= 0) { cli_error("bench: --horizon-tolerances '%s' is not a list of numbers", v); return 2; } }
     else if (strcmp(a, "--json") == 0) { NEED_VALUE(); json_path = v; }
-    else if (strcmp(a, "--plot") == 0) { NEED_VALUE(); plot_path = v; }
+    else if (strcmp(a, "--plot") == 0) { NEED_VALUE(); if (!bench_report_plot_path_ok(v)) { cli_error("bench: --plot '%s' must end in .svg or .png", v); return 2; } plot_path = v; }
     else if (strcmp(a, "--soft") == 0) soft = 1;
     else if (strcmp(a, "--day") == 0) day = 1;
     else { cli_error("bench: unknown option '%s' (see daybake bench --help)", a); return 2; }
@@ -432,7 +434,7 @@ int cmd_bench(int argc, char **argv) {
            " disagreement is the worst, MAE the mean, over every 8th daytime frame\n");
   }
   if (json_path && bench_report_json(&rep, json_path, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; }
-  if (plot_path && bench_report_svg(&rep, plot_path, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; }
+  if (plot_path && bench_report_plot(&rep, plot_path, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; }
 
 done:
   bench_report_free(&rep);

@@ -1,10 +1,15 @@
 /* The bench plot's two forms (bench_report_svg, bench_report_png) from one synthetic report:
  * the PNG shows the points, grid, frame and labels where the shared layout puts them, the SVG
  * has the same points, the same report gives the same PNG bytes, and a bad path fails by name.
- * The cli sources are not a library, so the report module is compiled into this test. */
+ * Linked against the CLI's command library (daybake_clicmd). */
 #include <sys/stat.h>
 
-#include "cli/bench_report.c"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/bench_report.h"
+#include "daybake/trace.h"
 #include "encode/oiio_image.h"
 #include "test.h"
 
@@ -49,9 +54,9 @@ static int keep(void *ctx, int sub, const db_image *im) {
 }
 static const unsigned char *px_at(const image *im, int x, int y) { return im->px + ((size_t)y * im->w + x) * 3; }
 static int px_is(const image *im, int x, int y, const char *hex) {
-  db_rgb c = png_colour(hex);
+  unsigned long v = strtoul(hex + 1, NULL, 16); /* "#rrggbb" */
   const unsigned char *p = px_at(im, x, y);
-  return p[0] == lroundf(c.r * 255) && p[1] == lroundf(c.g * 255) && p[2] == lroundf(c.b * 255);
+  return p[0] == ((v >> 16) & 255) && p[1] == ((v >> 8) & 255) && p[2] == (v & 255);
 }
 static int ink_count(const image *im, int x0, int y0, int x1, int y1) {
   int n = 0;
