@@ -185,12 +185,15 @@ static inline int walk_block(const walk *w, const surf_blockmax *bm, int L, long
                              long lo[2], long hi[2]) {
   if (!bm || L >= bm->levels || w->x.frozen || w->z.frozen) return 0;
   const surf_blockmax_level *lv = &bm->lv[L];
-  const long B = (long)SURF_BLOCK << (3 * L);
+  /* Block sizes are powers of two: shifts, not divisions (a 64-bit divide per cell was most of a
+   * walk's time). */
+  const int sh = 3 * (L + 1);
+  const long B = 1L << sh;
   long cx = w->x.cell, cz = w->z.cell;
   long fx = cx >= 0 && cx < bm->ncx ? cx : surf_wrap_index(cx, W);
   long fz = cz >= 0 && cz < bm->ncz ? cz : surf_wrap_index(cz, H);
   if (fx >= bm->ncx || fz >= bm->ncz) return 0;
-  long bx = fx / B, bz = fz / B;
+  long bx = fx >> sh, bz = fz >> sh;
   *max = lv->max[bz * lv->nbx + bx];
   long lfx = bx * B, lfz = bz * B;
   long hfx = lfx + B < bm->ncx ? lfx + B : bm->ncx;

@@ -184,7 +184,7 @@ double surf_ray_horizon(const daybake_heightmap *hm, daybake_edge e, const surf_
  * The coarse levels matter at low suns, where a ray takes hundreds of cells to rise above the
  * relief; a walk tries a coarser block only after the ray clears the finer one, so it costs one
  * lookup per cell where it runs close to the surface. */
-#define SURF_BLOCK 8
+#define SURF_BLOCK 8 /* walk_block shifts by 3 (L + 1): a power of two, 8 */
 #define SURF_BLOCK_LEVELS 4
 typedef struct surf_blockmax_level {
   long nbx, nbz; /* blocks along x, z */

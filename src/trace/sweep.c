@@ -154,7 +154,7 @@ static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, con
    * finished reading line k-2, whose slot line k overwrites. */
   int nthreads = omp_get_max_threads();
   if (nthreads > nn / 64) nthreads = nn / 64 > 1 ? nn / 64 : 1;
-  int *progress = db_calloc((size_t)nthreads, sizeof(int), err);
+  int *progress = db_calloc((size_t)nthreads * SWEEP_PROGRESS_STRIDE, sizeof(int), err);
   if (!progress) { free(ring); return DAYBAKE_E_NOMEM; }
 
 #pragma omp parallel num_threads(nthreads)
@@ -278,4 +278,4 @@ static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, con
   return DAYBAKE_OK;
 }
 
-const trace_method_ops trace_sweep_ops = { "sweep", sweep_create, NULL, sweep_shadow, sweep_destroy, sweep_bytes };
+const trace_method_ops trace_sweep_ops = { "sweep", sweep_create, NULL, sweep_shadow, sweep_destroy, sweep_bytes, NULL };

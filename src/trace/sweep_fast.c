@@ -436,7 +436,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   const int isa = sf_isa();
   int nthreads = omp_get_max_threads();
   if (nthreads > nn / 256) nthreads = nn / 256 > 1 ? nn / 256 : 1;
-  int *progress = db_calloc((size_t)nthreads, sizeof(int), err);
+  int *progress = db_calloc((size_t)nthreads * SWEEP_PROGRESS_STRIDE, sizeof(int), err);
   if (!progress) { free(buf); free(tile); return DAYBAKE_E_NOMEM; }
 
 #pragma omp parallel num_threads(nthreads)
@@ -569,6 +569,14 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
       }
       if (checks && any_marginal) {
         for (int n = n_begin; n < n_end; n++) {
+          /* Marginal samples are rare (a few per line at high suns): skip 8 flags (0.0f or 1.0f)
+           * at a time by their bits. */
+          if (n + 8 <= n_end) {
+            uint32_t w[8], any = 0;
+            memcpy(w, M + n, sizeof w);
+            for (int q = 0; q < 8; q++) any |= w[q];
+            if (!any) { n += 7; continue; }
+          }
           if (!(M[n] > 0.0f)) continue;
           surf_ray r;
           int ii = g.x_major ? (int)mv : n, jj = g.x_major ? n : (int)mv;
@@ -612,4 +620,4 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   return DAYBAKE_OK;
 }
 
-const trace_method_ops trace_sweepfast_ops = { "sweepfast", sf_create, NULL, sf_shadow, sf_destroy, sf_bytes };
+const trace_method_ops trace_sweepfast_ops = { "sweepfast", sf_create, NULL, sf_shadow, sf_destroy, sf_bytes, NULL };
