@@ -76,6 +76,11 @@ daybake_status daybake_tracer_create(const daybake_heightmap *hm, const daybake_
 daybake_status daybake_tracer_prepare(daybake_tracer *t, const double *azimuths_deg, int count,
                                       daybake_error *err);
 
+/* What the method decided in daybake_tracer_prepare that a user may want to know, as one line
+ * ("" when nothing): `horizon` says how many directions it precomputed and over which arc, or why
+ * it fell back to per-frame horizons (the memory cap). Valid until the next prepare or destroy. */
+const char *daybake_tracer_note(const daybake_tracer *t);
+
 /* Visibility in [0, 1] per sample (1 = sun fully visible, 0 = in cast shadow), row-major.
  * azimuth_deg is in grid space (north_offset already subtracted). Holes get 0. */
 daybake_status daybake_tracer_shadow(daybake_tracer *t, double azimuth_deg, double elevation_deg,

@@ -425,6 +425,7 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
     s = daybake_tracer_prepare(st.tracer, az, naz, err);
     free(az);
     if (s != DAYBAKE_OK) goto fail;
+    if (*daybake_tracer_note(st.tracer)) notice(&opt, "%s", daybake_tracer_note(st.tracer));
   }
 
   size_t n = (size_t)st.hm.width * (size_t)st.hm.height;

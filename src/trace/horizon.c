@@ -60,6 +60,7 @@ typedef struct horizon_state {
   horizon_plan plan;
   double *rel;      /* plan.count azimuths, degrees after plan.az_start_deg, increasing */
   uint16_t *angles; /* plan.count maps of W*H quantised horizon angles */
+  char note[256];   /* daybake_tracer_note: the plan, or why there is none */
 } horizon_state;
 
 /* Horizon angle (degrees) <-> 16-bit code; code 0 = no horizon at all (-90 deg). */
@@ -434,7 +435,11 @@ static daybake_status horizon_prepare(void *state, const daybake_heightmap *hm, 
   free(st->angles);
   st->angles = NULL;
   horizon_plan_make(azimuths_deg, count, opt->horizon_tolerance_deg, hm->width, hm->height, &st->plan);
-  if (st->plan.count == 0) return DAYBAKE_OK; /* per-frame fallback; plan.reason says why */
+  st->note[0] = 0;
+  if (st->plan.count == 0) { /* per-frame fallback; plan.reason says why */
+    snprintf(st->note, sizeof st->note, "horizon: per-frame horizons (%s)", st->plan.reason);
+    return DAYBAKE_OK;
+  }
   size_t npix = (size_t)hm->width * (size_t)hm->height;
   free(st->rel);
   st->rel = db_alloc((size_t)st->plan.count, sizeof(double), err);
@@ -466,8 +471,13 @@ static daybake_status horizon_prepare(void *state, const daybake_heightmap *hm, 
   }
   free(work);
   free(tan_map);
+  snprintf(st->note, sizeof st->note, "horizon: %d directions precomputed over %.1f deg of azimuth (%s, %.0f MiB)",
+           st->plan.count, st->plan.span_deg, st->plan.own_azimuths ? "the day's own azimuths" : "evenly spaced",
+           (double)st->plan.count * (double)npix * 2.0 / 1048576.0);
   return DAYBAKE_OK;
 }
+
+static const char *horizon_note(const void *state) { return ((const horizon_state *)state)->note; }
 
 static float horizon_visibility(double alpha_deg, double el_deg, int soft, double r_deg) {
   if (!soft) return el_deg > alpha_deg ? 1.0f : 0.0f;
@@ -534,4 +544,4 @@ static size_t horizon_bytes(int width, int height, const daybake_trace_options *
 }
 
 const trace_method_ops trace_horizon_ops = { "horizon", horizon_create, horizon_prepare, horizon_shadow,
-                                             horizon_destroy, horizon_bytes };
+                                             horizon_destroy, horizon_bytes, horizon_note };

@@ -97,4 +97,4 @@ static size_t march_bytes(int width, int height, const daybake_trace_options *op
   return 0; /* no per-frame buffers */
 }
 
-const trace_method_ops trace_march_ops = { "march", NULL, NULL, march_shadow, NULL, march_bytes };
+const trace_method_ops trace_march_ops = { "march", NULL, NULL, march_shadow, NULL, march_bytes, NULL };

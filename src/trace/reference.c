@@ -68,5 +68,5 @@ static size_t reference_bytes(int width, int height, const daybake_trace_options
 }
 
 const trace_method_ops trace_reference_ops = {
-  "reference", reference_create, NULL, reference_shadow, reference_destroy, reference_bytes,
+  "reference", reference_create, NULL, reference_shadow, reference_destroy, reference_bytes, NULL,
 };

@@ -160,5 +160,5 @@ static size_t seed_bytes(int width, int height, const daybake_trace_options *opt
 }
 
 const trace_method_ops trace_seed_ops = {
-  "seed", seed_create, NULL, seed_shadow, seed_destroy, seed_bytes,
+  "seed", seed_create, NULL, seed_shadow, seed_destroy, seed_bytes, NULL,
 };

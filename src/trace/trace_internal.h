@@ -31,6 +31,8 @@ typedef struct trace_method_ops {
                            const trace_sun *sun, float *visibility, daybake_error *err);
   void (*destroy)(void *state);
   size_t (*bytes)(int width, int height, const daybake_trace_options *opt);
+  /* Optional: daybake_tracer_note's line ("" or NULL for nothing). */
+  const char *(*note)(const void *state);
 } trace_method_ops;
 
 extern const trace_method_ops trace_reference_ops;

@@ -110,6 +110,11 @@ daybake_status daybake_tracer_prepare(daybake_tracer *t, const double *azimuths_
   return t->ops->prepare(t->state, t->hm, &t->opt, azimuths_deg, count, err);
 }
 
+const char *daybake_tracer_note(const daybake_tracer *t) {
+  const char *n = t && t->ops->note ? t->ops->note(t->state) : NULL;
+  return n ? n : "";
+}
+
 daybake_status daybake_tracer_shadow(daybake_tracer *t, double azimuth_deg, double elevation_deg,
                                      float *visibility, daybake_error *err) {
   const daybake_heightmap *hm = t->hm;

@@ -127,11 +127,39 @@ int main(void) {
   t = NULL;
   CHECK_OK(daybake_tracer_create(&hm, &oh, &t, &err), &err);
   double few[] = {200, 213.7, 230};
+  CHECK(strcmp(daybake_tracer_note(t), "") == 0); /* nothing prepared yet */
   CHECK_OK(daybake_tracer_prepare(t, few, 3, &err), &err);
+  /* The plan is told: 3 of the day's own azimuths over the 30 degrees they span. */
+  fprintf(stderr, "note: %s\n", daybake_tracer_note(t));
+  CHECK(strstr(daybake_tracer_note(t), "3 directions precomputed over 30.0 deg") != NULL);
+  CHECK(strstr(daybake_tracer_note(t), "own azimuths") != NULL);
   CHECK_OK(daybake_tracer_shadow(t, 213.7, 8, a, &err), &err);
   CHECK(scene_trace(&hm, &oh, 213.7, 8, b) == DAYBAKE_OK);
   CHECK(diff_pct(&hm, a, b) <= 0.05);
   daybake_tracer_destroy(t);
+
+  /* Over the 1 GiB cap (2049 x 2049 x 2 bytes x 180 directions): per-frame horizons, and the note
+   * says why. The map is flat: only the plan is looked at. */
+  {
+    daybake_heightmap big = scene_new(2049, 2049, 30, 30);
+    scene_finish(&big);
+    daybake_tracer *tb = NULL;
+    CHECK_OK(daybake_tracer_create(&big, &oh, &tb, &err), &err);
+    static double wide[180];
+    for (int i = 0; i < 180; i++) wide[i] = 2.0 * i;
+    CHECK_OK(daybake_tracer_prepare(tb, wide, 180, &err), &err);
+    fprintf(stderr, "note: %s\n", daybake_tracer_note(tb));
+    CHECK(strstr(daybake_tracer_note(tb), "per-frame horizons") != NULL);
+    CHECK(strstr(daybake_tracer_note(tb), "cap") != NULL);
+    daybake_tracer_destroy(tb);
+    scene_free(&big);
+    /* Methods with nothing to prepare say nothing. */
+    daybake_trace_options of = scene_options(DAYBAKE_METHOD_SWEEPFAST, DAYBAKE_EDGE_OPEN);
+    CHECK_OK(daybake_tracer_create(&hm, &of, &tb, &err), &err);
+    CHECK_OK(daybake_tracer_prepare(tb, few, 3, &err), &err);
+    CHECK(strcmp(daybake_tracer_note(tb), "") == 0);
+    daybake_tracer_destroy(tb);
+  }
 
   /* Curvature is refused by name. */
   oh.earth_radius_eff_m = 8.5e6;
