@@ -23,7 +23,8 @@
  * a sample (axes, diagonals). Soft shadows skip the walks. The walks are most of a low, off-axis
  * frame's time (~0.7 us each, waiting on memory: a leaner line-frame walker, tried, was no faster).
  * Layout: lines must be contiguous to vectorise, so an x-major frame reads a transposed copy of
- * the heights kept by the tracer (4 bytes per sample) and writes its columns SF_TILE at a time.
+ * the heights kept by the tracer (4 bytes per sample) and keeps its last SF_TILE columns in a ring
+ * that is written out in transposed 4 x 4 blocks; y-major frames write their rows in place.
  * Parallel: threads own chunks of each line and wait only for their neighbours (as sweep.c);
  * every sample depends only on the previous line, so the bytes do not depend on the threads.
  * Edges: clamp and wrap start the sweep beyond the sun-side edge (as sweep.c does) and map minor
@@ -50,8 +51,8 @@
 /* Values below this are SF_NONE after interpolation and subtraction. */
 #define SF_NONE_BELOW (-1e29f)
 #define SF_MAX_EXTENSION_MAPS 8
-/* Columns of an x-major frame gathered before they are written out row by row. */
-#define SF_TILE 32
+/* Columns of an x-major frame kept before they are written out row by row (a multiple of 4). */
+#define SF_TILE 16
 
 typedef struct sf_state {
   float *ht;      /* transposed heights: ht[i * H + j] = h[j * W + i] (x-major frames) */
@@ -63,7 +64,7 @@ static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) 
   (void)opt;
   size_t n = (size_t)(width > height ? width : height);
   /* transposed heights, block maxima, the NaN line; per frame 11 padded lines (ring of (H, D),
-   * accumulators, result) and the column tile of x-major frames */
+   * accumulators, result) and the column ring of x-major frames */
   return (size_t)width * (size_t)height * sizeof(float) + surf_blockmax_bytes(width, height) + n * sizeof(float) +
          (11 * (n + 10) + SF_TILE * n) * sizeof(float); /* lines padded by K + 4 = 5 a side */
 }
@@ -230,7 +231,7 @@ static inline void sf_finish(const sf_frame *f, float z0, float best, float bu, 
   /* Marginal: the far estimate decides and lies within its own uncertainty of the sample. */
   const float dh = h1 - h0, spread0 = dh > 0.0f ? dh : -dh;
   const float spread = (d0 > f->d_far) | (d1 > f->d_far) ? spread0 : 0.0f;
-  const float bend0 = hc - hl, bend = cub_ok ? (bend0 > 0.0f ? bend0 : -bend0) : spread0;
+  const float bend0 = hc - hl, bend = cub_ok ? (bend0 > 0.0f ? bend0 : -bend0) : 0.0f;
   const float margin = f->tau_a * spread + f->tau_c * bend + f->tau_b;
   const float gap = far - z0;
   *Mo = ok & !near_shadow & (gap < margin) & (gap > -margin) ? 1.0f : 0.0f;
@@ -336,32 +337,40 @@ static int sf_isa(void) {
   return 1;
 }
 
-/* The tile is sample-major (SF_TILE columns per sample, two cache lines): storing a column is a
- * stride-128-byte walk and a flush copies whole lines. (Column-major with a 2^k-sample stride made
- * every flush read 16 addresses of one L1 set.) */
-static void sf_tile_flush(const float *tile, long blk, int lo, int hi, int n0, int n1, float *vis, int W) {
+/* x-major frames compute columns of the output. The last SF_TILE columns' lines are kept (column c
+ * in ring line c % SF_TILE) and, once a block of SF_TILE columns is done, written to rows
+ * n0 .. n1-1 as 4 x 4 transposes in registers, each row getting whole cache lines (streamed: the
+ * tracer never reads them again). Columns lo..hi of block blk are filled. (Scattering each column
+ * into a row-major tile instead was a store per sample missing L1: a fifth of an x-major frame.) */
+static void sf_ring_flush(const float *ring, size_t stride, long blk, int lo, int hi, int n0, int n1, float *vis, int W) {
   if (blk < 0 || hi < lo) return;
   const long base = blk * SF_TILE;
-  const int len = hi - lo + 1;
-  if (len == SF_TILE) {
-    /* A full block is one cache line per row, each in another page: streaming stores skip reading
-     * the line before writing it (the reads, not the writes, made this a quarter of an x-major
-     * frame), where the row is aligned for them. */
-    for (int n = n0; n < n1; n++) {
-      float *restrict dst = vis + (size_t)n * (size_t)W + lo;
-      const float *restrict src = tile + (size_t)n * SF_TILE;
+  int n = n0;
 #ifdef __SSE2__
-      if (((uintptr_t)dst & 15) == 0) {
-        for (int c = 0; c < SF_TILE; c += 4) _mm_stream_ps(dst + c, _mm_loadu_ps(src + c));
-        continue;
+  if (lo == base && hi == base + SF_TILE - 1) {
+    const int aligned = ((uintptr_t)(vis + base) & 15) == 0 && ((size_t)W & 3) == 0;
+    for (; n + 4 <= n1; n += 4) {
+      __m128 t[4][SF_TILE / 4]; /* t[row][column quad] */
+      for (int q = 0; q < SF_TILE / 4; q++) {
+        const float *rc = ring + (size_t)(4 * q) * stride + n;
+        __m128 r0 = _mm_loadu_ps(rc), r1 = _mm_loadu_ps(rc + stride), r2 = _mm_loadu_ps(rc + 2 * stride),
+               r3 = _mm_loadu_ps(rc + 3 * stride);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        t[0][q] = r0; t[1][q] = r1; t[2][q] = r2; t[3][q] = r3;
       }
-#endif
-      for (int c = 0; c < SF_TILE; c++) dst[c] = src[c];
+      /* Each row's SF_TILE values are stored back to back: whole lines for the write combining. */
+      for (int r = 0; r < 4; r++) {
+        float *d = vis + (size_t)(n + r) * (size_t)W + (size_t)base;
+        if (aligned)
+          for (int q = 0; q < SF_TILE / 4; q++) _mm_stream_ps(d + 4 * q, t[r][q]);
+        else
+          for (int q = 0; q < SF_TILE / 4; q++) _mm_storeu_ps(d + 4 * q, t[r][q]);
+      }
     }
-    return;
   }
-  for (int n = n0; n < n1; n++)
-    memcpy(vis + (size_t)n * (size_t)W + lo, tile + (size_t)n * SF_TILE + (size_t)(lo - base), (size_t)len * sizeof(float));
+#endif
+  for (; n < n1; n++)
+    for (int c = lo; c <= hi; c++) vis[(size_t)n * (size_t)W + (size_t)c] = ring[(size_t)(c - base) * stride + (size_t)n];
 }
 
 static long sf_extension_steps(const daybake_heightmap *hm, const sweep_geom *g, const daybake_trace_options *opt,
@@ -420,7 +429,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   float *Hr[SF_NEAR_STEPS * 4 + 1], *Dr[SF_NEAR_STEPS * 4 + 1];
   for (int q = 0; q < nslot; q++) { Hr[q] = buf + (size_t)(2 * q) * stride + pad; Dr[q] = Hr[q] + stride; }
   float *none_h = buf + (size_t)(2 * nslot) * stride + pad;
-  float *V = none_h + stride, *Bv = V + stride, *Bu = Bv + stride, *Bs = Bu + stride, *M = Bs + stride;
+  float *Vs = none_h + stride, *Bv = Vs + stride, *Bu = Bv + stride, *Bs = Bu + stride, *M = Bs + stride;
   float *zero_d = M + stride;
   for (int n = -pad; n < nn + pad; n++) { none_h[n] = SF_NONE; zero_d[n] = 0.0f; }
 
@@ -431,13 +440,14 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   const size_t lstride = (size_t)nn;
   const int jmax = (int)ceil(fr.tt * K) + 1; /* minor reach of the near field */
 
-  float *tile = g.x_major ? db_alloc((size_t)SF_TILE * (size_t)nn, sizeof(float), err) : NULL;
-  if (g.x_major && !tile) { free(buf); return DAYBAKE_E_NOMEM; }
+  /* x-major: the last SF_TILE output columns (see sf_ring_flush). */
+  float *ring = g.x_major ? db_alloc((size_t)SF_TILE * (size_t)nn, sizeof(float), err) : NULL;
+  if (g.x_major && !ring) { free(buf); return DAYBAKE_E_NOMEM; }
   const int isa = sf_isa();
   int nthreads = omp_get_max_threads();
   if (nthreads > nn / 256) nthreads = nn / 256 > 1 ? nn / 256 : 1;
   int *progress = db_calloc((size_t)nthreads * SWEEP_PROGRESS_STRIDE, sizeof(int), err);
-  if (!progress) { free(buf); free(tile); return DAYBAKE_E_NOMEM; }
+  if (!progress) { free(buf); free(ring); return DAYBAKE_E_NOMEM; }
 
 #pragma omp parallel num_threads(nthreads)
   {
@@ -468,6 +478,21 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
       }
       const float *L0 = Ls[0];
       float *restrict Hc = Hr[k % nslot], *restrict Dc = Dr[k % nslot];
+      /* This line's visibility: y-major lines straight into their output row, x-major ones into
+       * the column ring (flushing the previous block first), lines beyond the map into scratch. */
+      float *V = Vs;
+      if (in_map && g.x_major) {
+        const long blk = mv / SF_TILE;
+        if (blk != tile_blk) {
+          sf_ring_flush(ring, (size_t)nn, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W);
+          tile_blk = blk; tile_lo = tile_hi = (int)mv;
+        }
+        if ((int)mv < tile_lo) tile_lo = (int)mv;
+        if ((int)mv > tile_hi) tile_hi = (int)mv;
+        V = ring + (size_t)(mv - blk * SF_TILE) * (size_t)nn;
+      } else if (in_map) {
+        V = visibility + (size_t)mv * (size_t)W;
+      }
       const float *Hp = k >= K ? Hr[(k - K) % nslot] : none_h;
       const float *Dp = k >= K ? Dr[(k - K) % nslot] : zero_d;
       const int have_far = k >= K;
@@ -595,28 +620,17 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
             V[n] = z0 == z0 ? surf_visibility_from_slope((double)Bs[n], el_deg, r_deg, tan_lo, tan_hi) : 0.0f;
           }
         }
-        if (g.x_major) {
-          /* Columns are gathered SF_TILE at a time and written row by row (two cache lines each). */
-          long blk = mv / SF_TILE;
-          if (blk != tile_blk) { sf_tile_flush(tile, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W); tile_blk = blk; tile_lo = (int)mv; tile_hi = (int)mv; }
-          if ((int)mv < tile_lo) tile_lo = (int)mv;
-          if ((int)mv > tile_hi) tile_hi = (int)mv;
-          float *col = tile + (size_t)(mv - blk * SF_TILE);
-          for (int n = n_begin; n < n_end; n++) col[(size_t)n * SF_TILE] = V[n];
-        } else {
-          memcpy(visibility + (size_t)mv * (size_t)W + n_begin, V + n_begin, (size_t)(n_end - n_begin) * sizeof(float));
-        }
       }
       sweep_publish_line(progress, me, k);
     }
-    if (g.x_major) sf_tile_flush(tile, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W);
+    if (g.x_major) sf_ring_flush(ring, (size_t)nn, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W);
 #ifdef __SSE2__
     _mm_sfence(); /* the streamed rows are complete before the frame is returned */
 #endif
   }
   free(progress);
   free(buf);
-  free(tile);
+  free(ring);
   return DAYBAKE_OK;
 }
 

@@ -64,7 +64,7 @@ SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, 
     const SFL_M fsh = SFL_GT(far, Z);
     SFL_STORE(Vo + n, SFL_ONES(SFL_MANDNOT(SFL_MOR(nsh, fsh), zok), one));
     const SFL_V spread = SFL_SEL(SFL_MOR(SFL_GT(D0, dfar), SFL_GT(D1, dfar)), SFL_ABS(SFL_SUB(H1, H0)), zero);
-    const SFL_V bend = SFL_SEL(cub_ok, SFL_ABS(SFL_SUB(hc, hl)), SFL_ABS(SFL_SUB(H1, H0)));
+    const SFL_V bend = SFL_SEL(cub_ok, SFL_ABS(SFL_SUB(hc, hl)), zero);
     const SFL_V margin = SFL_ADD(SFL_ADD(SFL_MUL(ta, spread), SFL_MUL(tc, bend)), tb);
     const SFL_V gap = SFL_ABS(SFL_SUB(far, Z));
     const SFL_M mk = SFL_MANDNOT(nsh, SFL_MAND(zok, SFL_LT(gap, margin)));
