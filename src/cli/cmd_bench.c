@@ -45,7 +45,7 @@ static void bench_usage(FILE *f) {
         "                   prepared once for the day; accuracy on every 8th daytime frame\n"
         "  --horizon-tolerances LIST  with --day: the horizon day once per tolerance (degrees,\n"
         "                   e.g. 0,1,2.5,5,10; 0 = every frame's own azimuth), rows named\n"
-        "                   \"horizon tol=T K=N (day)\" with N the azimuths precomputed\n"
+        "                   \"horizon tol=T K=N own|even (day)\" with N the azimuths precomputed\n"
         "  --ref-rows N     rows the reference runs on for maps over 1024^2 (default 128; 0 = all)\n"
         "  --threads N      OpenMP threads (default: all)\n"
         "  --json FILE      every row as JSON\n"
