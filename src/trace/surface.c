@@ -185,8 +185,8 @@ static inline int walk_block(const walk *w, const surf_blockmax *bm, int L, long
                              long lo[2], long hi[2]) {
   if (!bm || L >= bm->levels || w->x.frozen || w->z.frozen) return 0;
   const surf_blockmax_level *lv = &bm->lv[L];
-  /* Block sizes are powers of two: shifts, not divisions (a 64-bit divide per cell was most of a
-   * walk's time). */
+  /* Block sizes are powers of two: shifts, not divisions (a 64-bit divide per cell cost a walk
+   * 5-10%). */
   const int sh = 3 * (L + 1);
   const long B = 1L << sh;
   long cx = w->x.cell, cz = w->z.cell;

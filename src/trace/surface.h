@@ -197,7 +197,7 @@ typedef struct surf_blockmax {
   /* Maxima of the edge lines: column 0, column W-1, row 0, row H-1. Past a clamped edge every
    * patch is made of that line's samples, so a ray above its maximum there is lit: without this
    * a ray leaving the map at a low sun walked the edge strip until it cleared the whole map's
-   * maximum (a few per cent of the walks, most of their time). */
+   * maximum. */
   float edge_max[4];
 } surf_blockmax;
 

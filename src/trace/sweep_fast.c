@@ -18,10 +18,11 @@
  * two neighbours' disagreement, where their maxima are not in their first cell, plus SF_TAU_BEND
  * times the cubic and linear interpolations' disagreement, plus SF_TAU_METRES), the sample's ray
  * is walked exactly (surface.c, block-maximum pyramid) and H is bounded by the answer. Measured:
- * <= 0.099% (Mont Blanc) and <= 0.108% (Jacksboro) of sun-facing samples differ from the
+ * <= 0.100% (Mont Blanc) and <= 0.108% (Jacksboro) of sun-facing samples differ from the
  * reference at 2..70 deg, walks on ~1-2.5% of samples at low sun, none where the far point lies on
  * a sample (axes, diagonals). Soft shadows skip the walks. The walks are most of a low, off-axis
- * frame's time (~0.7 us each, waiting on memory: a leaner line-frame walker, tried, was no faster).
+ * frame's time (~0.7 us each; a leaner line-frame walker and software prefetching, both tried,
+ * were no faster).
  * Layout: lines must be contiguous to vectorise, so an x-major frame reads a transposed copy of
  * the heights kept by the tracer (4 bytes per sample) and keeps its last SF_TILE columns in a ring
  * that is written out in transposed 4 x 4 blocks; y-major frames write their rows in place.
@@ -465,8 +466,8 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
     if (v_lo > n_end) v_lo = n_end;
     if (v_hi < v_lo) v_hi = v_lo;
     const float *Ls[SF_NEAR_STEPS * 4 + 1];
-    long tile_blk = -1;
-    int tile_lo = 0, tile_hi = -1;
+    long ring_blk = -1;
+    int ring_lo = 0, ring_hi = -1;
     for (long k = 0; k < nsteps; k++) {
       sweep_wait_neighbours(progress, left, right, k);
       const long mv = mv_first - (long)g.sa * k;
@@ -483,12 +484,12 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
       float *V = Vs;
       if (in_map && g.x_major) {
         const long blk = mv / SF_TILE;
-        if (blk != tile_blk) {
-          sf_ring_flush(ring, (size_t)nn, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W);
-          tile_blk = blk; tile_lo = tile_hi = (int)mv;
+        if (blk != ring_blk) {
+          sf_ring_flush(ring, (size_t)nn, ring_blk, ring_lo, ring_hi, n_begin, n_end, visibility, W);
+          ring_blk = blk; ring_lo = ring_hi = (int)mv;
         }
-        if ((int)mv < tile_lo) tile_lo = (int)mv;
-        if ((int)mv > tile_hi) tile_hi = (int)mv;
+        if ((int)mv < ring_lo) ring_lo = (int)mv;
+        if ((int)mv > ring_hi) ring_hi = (int)mv;
         V = ring + (size_t)(mv - blk * SF_TILE) * (size_t)nn;
       } else if (in_map) {
         V = visibility + (size_t)mv * (size_t)W;
@@ -584,7 +585,9 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
           sf_finish(&fr, L0[n], Bv[n], Bu[n], ss[n], hp[n - 1], hp[n], hp[n + 1], hp[n + 2],
                     dp[n], dp[n + 1], &Hc[n], &Dc[n], &vv[n], &ss[n], &M[n]);
       }
-      /* Walks only where the band is open and some sample of the chunk fell in it. */
+      /* Walks only where the band is open and some sample of the chunk fell in it (the kernel's
+       * flag, plus the scalar edges): at high suns most lines have none, and the scan below is
+       * then skipped altogether. */
       const int checks = in_map && !soft && fr.tau_b >= 0;
       if (checks) {
         for (int n = n_begin; n < n_end && !any_marginal; n++) {
@@ -623,7 +626,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
       }
       sweep_publish_line(progress, me, k);
     }
-    if (g.x_major) sf_ring_flush(ring, (size_t)nn, tile_blk, tile_lo, tile_hi, n_begin, n_end, visibility, W);
+    if (g.x_major) sf_ring_flush(ring, (size_t)nn, ring_blk, ring_lo, ring_hi, n_begin, n_end, visibility, W);
 #ifdef __SSE2__
     _mm_sfence(); /* the streamed rows are complete before the frame is returned */
 #endif
