@@ -57,10 +57,6 @@
 #define SWEEP_SKIP 20.0
 #endif
 
-/* Clamp and wrap maps extend beyond the edge: rays are followed until they rise above the
- * relief, but at most this many map lengths (a sun at or below the horizon never rises). */
-#define SWEEP_MAX_EXTENSION_MAPS 8
-
 static size_t sweep_bytes(int width, int height, const daybake_trace_options *opt) {
   size_t n = (size_t)(width > height ? width : height);
   /* two lines of (E, D) plus the block maxima of the exact walk */
@@ -98,19 +94,6 @@ static void sweep_destroy(void *state) {
   free(st);
 }
 
-/* Steps beyond the sun-side edge that a clamp/wrap map needs before every ray has risen above the
- * relief (so the virtual lines before the map are converged). */
-static long sweep_extension_steps(const daybake_heightmap *hm, const sweep_geom *g, const daybake_trace_options *opt) {
-  if (opt->edge == DAYBAKE_EDGE_OPEN) return 0;
-  long cap = (long)SWEEP_MAX_EXTENSION_MAPS * (long)(g->nm > g->nn ? g->nm : g->nn);
-  double relief = (double)hm->hmax - (double)hm->hmin;
-  if (!(relief > 0)) return SWEEP_NEAR_STEPS + 1;
-  double u = sweep_steps_to_rise(g, relief);
-  if (!isfinite(u)) return cap;
-  double steps = ceil(u) + SWEEP_NEAR_STEPS + 1;
-  return steps > (double)cap ? cap : (long)steps;
-}
-
 static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, const daybake_trace_options *opt,
                                    const trace_sun *sun, float *visibility, daybake_error *err) {
   const size_t npix = (size_t)hm->width * (size_t)hm->height;
@@ -133,7 +116,7 @@ static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, con
   (void)st;
   const double hm_top = (double)hm->hmax;
   if (!ring) return DAYBAKE_E_NOMEM;
-  long next = sweep_extension_steps(hm, &g, opt);
+  long next = sweep_extension_steps(hm, &g, opt->edge, SWEEP_NEAR_STEPS, INFINITY);
   /* Virtual major coordinate: from `next` steps beyond the sun-side edge to the far edge. */
   long mv_first = g.sa > 0 ? (long)g.nm - 1 + next : -next;
   long nsteps = (long)g.nm + next;

@@ -51,7 +51,6 @@
 #define SF_NONE (-1e30f)
 /* Values below this are SF_NONE after interpolation and subtraction. */
 #define SF_NONE_BELOW (-1e29f)
-#define SF_MAX_EXTENSION_MAPS 8
 /* Columns of an x-major frame kept before they are written out row by row (a multiple of 4). */
 #define SF_TILE 16
 
@@ -374,19 +373,6 @@ static void sf_ring_flush(const float *ring, size_t stride, long blk, int lo, in
     for (int c = lo; c <= hi; c++) vis[(size_t)n * (size_t)W + (size_t)c] = ring[(size_t)(c - base) * stride + (size_t)n];
 }
 
-static long sf_extension_steps(const daybake_heightmap *hm, const sweep_geom *g, const daybake_trace_options *opt,
-                               double d_max) {
-  if (opt->edge == DAYBAKE_EDGE_OPEN) return 0;
-  long cap = (long)SF_MAX_EXTENSION_MAPS * (long)(g->nm > g->nn ? g->nm : g->nn);
-  if (isfinite(d_max) && d_max / g->step_m < (double)cap) cap = (long)ceil(d_max / g->step_m) + 1;
-  double relief = (double)hm->hmax - (double)hm->hmin;
-  if (!(relief > 0)) return SF_NEAR_STEPS + 1;
-  double u = sweep_steps_to_rise(g, relief);
-  if (!isfinite(u)) return cap;
-  double steps = ceil(u) + SF_NEAR_STEPS + 1;
-  return steps > (double)cap ? cap : (long)steps;
-}
-
 static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const daybake_trace_options *opt,
                                 const trace_sun *sun, float *visibility, daybake_error *err) {
   const sf_state *st = state;
@@ -434,7 +420,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   float *zero_d = M + stride;
   for (int n = -pad; n < nn + pad; n++) { none_h[n] = SF_NONE; zero_d[n] = 0.0f; }
 
-  long ext = sf_extension_steps(hm, &g, opt, d_max);
+  long ext = sweep_extension_steps(hm, &g, edge, SF_NEAR_STEPS, d_max);
   long mv_first = g.sa > 0 ? (long)nm - 1 + ext : -ext;
   long nsteps = (long)nm + ext;
   const float *heights = g.x_major ? st->ht : hm->h;

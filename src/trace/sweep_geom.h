@@ -218,6 +218,24 @@ static inline double sweep_steps_to_rise(const sweep_geom *g, double relief) {
 /* Line-by-line pipelining between threads (sweep and sweepfast): thread `me` owns a chunk of every
  * line and may start line k once both neighbouring chunks (left, right; -1 = none) have finished
  * line k - 1, which is all a sample of line k reads. No barrier per line. */
+/* Steps beyond the sun-side edge that a clamp or wrap map needs before every ray has risen above
+ * the relief (so the virtual lines before the map have converged): near_steps + 1 more than the
+ * rise takes, at most SWEEP_MAX_EXTENSION_MAPS map lengths (a sun on the horizon never rises) and
+ * the d_max a ray is followed (wrap; INFINITY for no bound); 0 for an open map. */
+#define SWEEP_MAX_EXTENSION_MAPS 8
+static inline long sweep_extension_steps(const daybake_heightmap *hm, const sweep_geom *g, daybake_edge edge,
+                                         int near_steps, double d_max) {
+  if (edge == DAYBAKE_EDGE_OPEN) return 0;
+  long cap = (long)SWEEP_MAX_EXTENSION_MAPS * (long)(g->nm > g->nn ? g->nm : g->nn);
+  if (isfinite(d_max) && d_max / g->step_m < (double)cap) cap = (long)ceil(d_max / g->step_m) + 1;
+  double relief = (double)hm->hmax - (double)hm->hmin;
+  if (!(relief > 0)) return near_steps + 1;
+  double u = sweep_steps_to_rise(g, relief);
+  if (!isfinite(u)) return cap;
+  double steps = ceil(u) + near_steps + 1;
+  return steps > (double)cap ? cap : (long)steps;
+}
+
 /* Each thread's counter sits on its own cache line: with two counters on one line every publish
  * stole the line its neighbour was reading. Allocate nthreads * SWEEP_PROGRESS_STRIDE ints. */
 #define SWEEP_PROGRESS_STRIDE 16
