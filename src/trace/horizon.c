@@ -491,7 +491,7 @@ static daybake_status horizon_shadow(void *state, const daybake_heightmap *hm, c
   const double el = sun->elevation_deg, r = opt->sun_radius_deg;
   const int soft = opt->soft;
   if (!isfinite(sun->tan_el)) {
-    for (size_t k = 0; k < npix; k++) visibility[k] = isnan(hm->h[k]) ? 0.0f : 1.0f;
+    trace_visibility_all_lit(hm, visibility);
     return DAYBAKE_OK;
   }
   if (st && st->angles && st->plan.count > 0) {

@@ -77,7 +77,7 @@ static daybake_status seed_shadow(void *state, const daybake_heightmap *hm, cons
   double pu = surf_snap_axis(sun->east) / hm->dx, pv = surf_snap_axis(sun->south) / hm->dy;
   double speed = hypot(pu, pv);
   if (!(sun->tan_el < INFINITY) || !(speed > 0)) {
-    for (size_t k = 0; k < n; k++) visibility[k] = isnan(hm->h[k]) ? 0.0f : 1.0f;
+    trace_visibility_all_lit(hm, visibility);
     return DAYBAKE_OK;
   }
   const double sx = pu / speed, sz = pv / speed; /* -(lightDir[0], lightDir[2]) */

@@ -96,10 +96,9 @@ static void sweep_destroy(void *state) {
 
 static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, const daybake_trace_options *opt,
                                    const trace_sun *sun, float *visibility, daybake_error *err) {
-  const size_t npix = (size_t)hm->width * (size_t)hm->height;
   if (!isfinite(sun->tan_el)) {
     /* Zenith: no ray descends below a surface that it starts on. */
-    for (size_t k = 0; k < npix; k++) visibility[k] = isnan(hm->h[k]) ? 0.0f : 1.0f;
+    trace_visibility_all_lit(hm, visibility);
     return DAYBAKE_OK;
   }
   sweep_geom g;

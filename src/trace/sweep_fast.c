@@ -376,9 +376,8 @@ static void sf_ring_flush(const float *ring, size_t stride, long blk, int lo, in
 static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const daybake_trace_options *opt,
                                 const trace_sun *sun, float *visibility, daybake_error *err) {
   const sf_state *st = state;
-  const size_t npix = (size_t)hm->width * (size_t)hm->height;
   if (!isfinite(sun->tan_el)) {
-    for (size_t k = 0; k < npix; k++) visibility[k] = isnan(hm->h[k]) ? 0.0f : 1.0f;
+    trace_visibility_all_lit(hm, visibility);
     return DAYBAKE_OK;
   }
   sweep_geom g;

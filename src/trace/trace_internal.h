@@ -17,6 +17,9 @@ typedef struct trace_sun {
 
 void trace_sun_init(trace_sun *s, double azimuth_deg, double elevation_deg);
 
+/* Every sample with a surface lit (1), holes 0: a zenith sun, which casts nothing. */
+void trace_visibility_all_lit(const daybake_heightmap *hm, float *visibility);
+
 typedef struct trace_method_ops {
   const char *name;
   /* Optional per-tracer state (NULL allowed). */

@@ -110,6 +110,11 @@ daybake_status daybake_tracer_prepare(daybake_tracer *t, const double *azimuths_
   return t->ops->prepare(t->state, t->hm, &t->opt, azimuths_deg, count, err);
 }
 
+void trace_visibility_all_lit(const daybake_heightmap *hm, float *visibility) {
+  const size_t n = (size_t)hm->width * (size_t)hm->height;
+  for (size_t k = 0; k < n; k++) visibility[k] = isnan(hm->h[k]) ? 0.0f : 1.0f;
+}
+
 const char *daybake_tracer_note(const daybake_tracer *t) {
   const char *n = t && t->ops->note ? t->ops->note(t->state) : NULL;
   return n ? n : "";
