@@ -188,11 +188,8 @@ int cmd_shade(int argc, char **argv) {
   im.attrs = attrs;
   im.nattrs = 4;
   if ((s = db_mkdir_parents(out, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); goto done; }
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp%s", out, strrchr(out, '.'));
-  s = db_image_write(out, tmp, &im, 1, exr ? "zip" : NULL, NULL, NULL, &err);
-  if (s == DAYBAKE_OK && rename(tmp, out) != 0) s = db_fail(&err, DAYBAKE_E_IO, "%s: cannot rename into place", out);
-  if (s != DAYBAKE_OK) { remove(tmp); cli_error("%s", err.message); }
+  s = db_image_write_atomic(out, &im, 1, exr ? "zip" : NULL, NULL, NULL, &err);
+  if (s != DAYBAKE_OK) cli_error("%s", err.message);
 
 done:
   daybake_tracer_destroy(tracer);

@@ -141,8 +141,6 @@ daybake_status db_canvas_text(db_canvas *c, int x, int y, const char *text, int 
 }
 
 daybake_status db_canvas_write(const db_canvas *c, const char *path, daybake_error *err) {
-  std::string tmp = std::string(path) + ".tmp";
-  daybake_status st;
   try {
     const OIIO::ImageSpec &spec = c->buf.spec();
     std::vector<unsigned char> rgb((size_t)spec.width * (size_t)spec.height * 3);
@@ -157,20 +155,10 @@ daybake_status db_canvas_write(const db_canvas *c, const char *path, daybake_err
     im.channels = 3;
     im.type = DB_PIXEL_U8;
     im.pixels = rgb.data();
-    st = db_image_write(path, tmp.c_str(), &im, 1, nullptr, nullptr, nullptr, err);
+    return db_image_write_atomic(path, &im, 1, nullptr, nullptr, nullptr, err);
   } catch (const std::exception &e) {
-    st = db_fail(err, DAYBAKE_E_NOMEM, "%s: %s", path, exception_text(e.what()).c_str());
+    return db_fail(err, DAYBAKE_E_NOMEM, "%s: %s", path, exception_text(e.what()).c_str());
   }
-  if (st != DAYBAKE_OK) {
-    std::remove(tmp.c_str());
-    return st;
-  }
-  if (std::rename(tmp.c_str(), path) != 0) {
-    int e = errno;
-    std::remove(tmp.c_str());
-    return db_fail(err, DAYBAKE_E_IO, "%s: cannot replace: %s", path, std::strerror(e));
-  }
-  return DAYBAKE_OK;
 }
 
 }  // extern "C"

@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -194,6 +195,18 @@ daybake_status db_image_write(const char *format_path, const char *write_path, c
   } catch (...) {
     return fail(err, DAYBAKE_E_IO, std::string(write_path) + ": OpenImageIO: unknown exception");
   }
+}
+
+daybake_status db_image_write_atomic(const char *path, const db_image *images, int count, const char *compression,
+                                     db_image_loader loader, void *loader_ctx, daybake_error *err) {
+  std::string tmp = std::string(path) + ".tmp";
+  daybake_status st = db_image_write(path, tmp.c_str(), images, count, compression, loader, loader_ctx, err);
+  if (st == DAYBAKE_OK && std::rename(tmp.c_str(), path) != 0) {
+    int e = errno;
+    st = fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot rename into place: " + std::strerror(e));
+  }
+  if (st != DAYBAKE_OK) std::remove(tmp.c_str());
+  return st;
 }
 
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err) {

@@ -46,6 +46,11 @@ daybake_status db_image_write(const char *format_path, const char *write_path, c
                               int count, const char *compression, db_image_loader loader,
                               void *loader_ctx, daybake_error *err);
 
+/* db_image_write to PATH.tmp, renamed to `path` when complete and removed otherwise: `path` is
+ * either the whole new file or untouched. */
+daybake_status db_image_write_atomic(const char *path, const db_image *images, int count, const char *compression,
+                                     db_image_loader loader, void *loader_ctx, daybake_error *err);
+
 /* Called once per subimage while reading back: the pixels in the stored type (uint16, half and
  * float in host byte order), width x height x channels. Return non-zero to stop. */
 typedef int (*db_image_visitor)(void *ctx, int subimage, const db_image *image);

@@ -61,13 +61,12 @@ static daybake_status sink_images_add_frame(void *self, const daybake_frame *fra
   sink_images *s = self;
   daybake_status st = db_frame_check(frame, "images", err);
   if (st != DAYBAKE_OK) return st;
-  char rel[512], path[2600], tmp[2700];
+  char rel[512], path[2600];
   int n = snprintf(rel, sizeof rel, s->pattern, frame->info.index);
   if (n < 0 || (size_t)n >= sizeof rel)
     return db_fail(err, DAYBAKE_E_INVALID, "images pattern '%s': file name too long", s->pattern);
   if (s->dir[0]) snprintf(path, sizeof path, "%s/%s", s->dir, rel);
   else snprintf(path, sizeof path, "%s", rel);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
   if ((st = db_mkdir_parents(path, err)) != DAYBAKE_OK) return st;
 
   const float *px = db_sink_color_apply(&s->color, frame, err);
@@ -92,12 +91,8 @@ static daybake_status sink_images_add_frame(void *self, const daybake_frame *fra
   db_image im = {.width = frame->width, .height = frame->height, .channels = frame->channels,
                  .type = s->type, .pixels = s->stored, .attrs = attrs};
   im.nattrs = db_frame_attrs(&frame->info, s->color.space, attrs);
-  st = db_image_write(path, tmp, &im, 1, s->format == FORMAT_EXR ? "zip" : NULL, NULL, NULL, err);
-  if (st != DAYBAKE_OK) { remove(tmp); return st; }
-  if (rename(tmp, path) != 0) {
-    remove(tmp);
-    return db_fail(err, DAYBAKE_E_IO, "%s: cannot rename the finished frame into place", path);
-  }
+  st = db_image_write_atomic(path, &im, 1, s->format == FORMAT_EXR ? "zip" : NULL, NULL, NULL, err);
+  if (st != DAYBAKE_OK) return st;
   if (record) {
     snprintf(record->file, sizeof record->file, "%s", rel);
     /* lossless formats: the buffer written is exactly what a reader decodes */

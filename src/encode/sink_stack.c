@@ -145,8 +145,6 @@ static daybake_status sink_stack_finish(void *self, daybake_error *err) {
   else if (s->frames_expected > 0 && s->count != s->frames_expected)
     st = db_fail(err, DAYBAKE_E_INVALID, "%s: %d frames announced, %d sent", s->path, s->frames_expected, s->count);
   if (st != DAYBAKE_OK) { stack_remove_temps(s); return st; }
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", s->path);
   if (s->atlas) {
     db_buf frames = {0};
     db_buf_puts(&frames, "[");
@@ -168,7 +166,7 @@ static daybake_status sink_stack_finish(void *self, daybake_error *err) {
     };
     db_image im = {.width = s->width * s->columns, .height = s->height * s->rows, .channels = s->channels,
                    .type = DB_PIXEL_U8, .pixels = s->canvas, .attrs = attrs, .nattrs = 6};
-    st = db_image_write(s->path, tmp, &im, 1, NULL, NULL, NULL, err);
+    st = db_image_write_atomic(s->path, &im, 1, NULL, NULL, NULL, err);
     db_buf_free(&frames);
   } else {
     db_image *ims = db_calloc((size_t)s->count, sizeof *ims, err);
@@ -182,15 +180,12 @@ static daybake_status sink_stack_finish(void *self, daybake_error *err) {
     exr_loader ctx = {s};
     if (st == DAYBAKE_OK) {
       fflush(s->frames_file);
-      st = db_image_write(s->path, tmp, ims, s->count, "zip", load_exr_frame, &ctx, err);
+      st = db_image_write_atomic(s->path, ims, s->count, "zip", load_exr_frame, &ctx, err);
     }
     free(ims);
     free(attrs);
     stack_remove_temps(s);
   }
-  if (st == DAYBAKE_OK && rename(tmp, s->path) != 0)
-    st = db_fail(err, DAYBAKE_E_IO, "%s: cannot rename into place: %s", s->path, strerror(errno));
-  if (st != DAYBAKE_OK) remove(tmp);
   return st;
 }
 
