@@ -56,41 +56,10 @@ static void check_range_and_shape(void) {
   CHECK(hm.hmax == (float)relief); /* stored spans [0, 1] exactly: height_scale is the relief */
   CHECK(hm.holes == 0);
   size_t n = (size_t)W * H, out_of_range = 0;
-  double sum = 0.0, sum2 = 0.0;
-  for (size_t k = 0; k < n; k++) {
+  for (size_t k = 0; k < n; k++)
     if (!(hm.h[k] >= 0.0f && hm.h[k] <= (float)relief)) out_of_range++;
-    sum += hm.h[k];
-    sum2 += (double)hm.h[k] * hm.h[k];
-  }
   CHECK(out_of_range == 0);
-  double mean = sum / n, sd = sqrt(sum2 / n - mean * mean);
-  /* Statistics of a mountain range, not of noise or a plane: heights spread over the relief;
-   * slopes mostly moderate with some steep flanks; neighbours strongly correlated (smooth at the
-   * sample scale); valleys (low third) flatter than the summits (high third). */
-  CHECK_MSG(sd > 0.08 * relief && sd < 0.4 * relief, "height std dev %.1f m of %.0f m relief", sd, relief);
-  double slope_sum = 0.0, steep = 0.0, low_slope = 0.0, high_slope = 0.0, corr_num = 0.0;
-  size_t cells = 0, low = 0, high = 0;
-  for (int j = 1; j < H - 1; j++)
-    for (int i = 1; i < W - 1; i++) {
-      size_t k = (size_t)j * W + i;
-      double gx = (hm.h[k + 1] - hm.h[k - 1]) / (2 * cell), gz = (hm.h[k + W] - hm.h[k - W]) / (2 * cell);
-      double deg = atan(sqrt(gx * gx + gz * gz)) * 180.0 / 3.14159265358979;
-      slope_sum += deg;
-      steep += deg > 30.0;
-      if (hm.h[k] < relief / 3) { low_slope += deg; low++; }
-      if (hm.h[k] > relief * 2 / 3) { high_slope += deg; high++; }
-      corr_num += (hm.h[k] - mean) * (hm.h[k + 1] - mean);
-      cells++;
-    }
-  double mean_slope = slope_sum / cells, steep_frac = steep / cells;
-  double lag1 = corr_num / cells / (sd * sd);
-  fprintf(stderr, "generated 512^2 (30 m, 2000 m relief): sd %.0f m, mean slope %.1f deg, >30 deg %.1f%%, "
-                  "lag-1 corr %.4f, slope low/high third %.1f/%.1f deg\n",
-          sd, mean_slope, 100 * steep_frac, lag1, low ? low_slope / low : 0, high ? high_slope / high : 0);
-  CHECK(mean_slope > 5.0 && mean_slope < 45.0);
-  CHECK(steep_frac > 0.01 && steep_frac < 0.6);
-  CHECK(lag1 > 0.95);
-  CHECK(low > 0 && high > 0 && low_slope / low < high_slope / high);
+  check_mountain_statistics("generated 512^2 (30 m, 2000 m relief)", &hm, relief, cell, 0);
   daybake_heightmap_free(&hm);
 
   /* negative scale: inverted, still [0, |scale|] above the base */

@@ -147,40 +147,7 @@ static void check_shape(void) {
   const double relief = 2000.0, cell = 30.0;
   daybake_heightmap hm = generate(W, H, 1, 1, relief);
   if (!hm.h) return;
-  size_t n = (size_t)W * H;
-  double sum = 0.0, sum2 = 0.0;
-  for (size_t k = 0; k < n; k++) {
-    sum += hm.h[k];
-    sum2 += (double)hm.h[k] * hm.h[k];
-  }
-  double mean = sum / n, sd = sqrt(sum2 / n - mean * mean);
-  CHECK_MSG(sd > 0.08 * relief && sd < 0.4 * relief, "height std dev %.1f m of %.0f m relief", sd, relief);
-  double slope_sum = 0.0, steep = 0.0, low_slope = 0.0, high_slope = 0.0, corr_num = 0.0;
-  size_t cells = 0, low = 0, high = 0;
-  for (int j = 0; j < H; j++)
-    for (int i = 0; i < W; i++) {
-      /* neighbours over the wrap too: the periodic map has no edge */
-      size_t k = (size_t)j * W + i;
-      size_t e = (size_t)j * W + (i + 1) % W, wv = (size_t)j * W + (i + W - 1) % W;
-      size_t s = (size_t)((j + 1) % H) * W + i, nv = (size_t)((j + H - 1) % H) * W + i;
-      double gx = (hm.h[e] - hm.h[wv]) / (2 * cell), gz = (hm.h[s] - hm.h[nv]) / (2 * cell);
-      double deg = atan(sqrt(gx * gx + gz * gz)) * 180.0 / 3.14159265358979;
-      slope_sum += deg;
-      steep += deg > 30.0;
-      if (hm.h[k] < relief / 3) { low_slope += deg; low++; }
-      if (hm.h[k] > relief * 2 / 3) { high_slope += deg; high++; }
-      corr_num += (hm.h[k] - mean) * (hm.h[e] - mean);
-      cells++;
-    }
-  double mean_slope = slope_sum / cells, steep_frac = steep / cells;
-  double lag1 = corr_num / cells / (sd * sd);
-  fprintf(stderr, "periodic 512^2 (30 m, 2000 m relief): sd %.0f m, mean slope %.1f deg, >30 deg %.1f%%, "
-                  "lag-1 corr %.4f, slope low/high third %.1f/%.1f deg\n",
-          sd, mean_slope, 100 * steep_frac, lag1, low ? low_slope / low : 0, high ? high_slope / high : 0);
-  CHECK(mean_slope > 5.0 && mean_slope < 45.0);
-  CHECK(steep_frac > 0.01 && steep_frac < 0.6);
-  CHECK(lag1 > 0.95);
-  CHECK(low > 0 && high > 0 && low_slope / low < high_slope / high);
+  check_mountain_statistics("periodic 512^2 (30 m, 2000 m relief)", &hm, relief, cell, 1);
   daybake_heightmap_free(&hm);
 }
 
