@@ -72,13 +72,6 @@ static inline uint16_t horizon_quantise(double deg) {
 }
 static inline double horizon_dequantise(uint16_t q) { return (double)q * (180.0 / 65535.0) - 90.0; }
 
-/* sweep_height with the in-map case first (the hull and near-field loops read several heights per
- * step; the edge modes only matter at the border). */
-static inline double horizon_height(const sweep_geom *g, int m, int n) {
-  if ((unsigned)m < (unsigned)g->nm && (unsigned)n < (unsigned)g->nn) return (double)g->h[(ptrdiff_t)m * g->sm + (ptrdiff_t)n * g->sn];
-  return sweep_height(g, m, n);
-}
-
 /* Exact horizon slope over the first `steps` steps of the ray of sample (m, n): max over u of
  * (patch(u) - ref) / (u L). On a piece, f(u) = c0 + c1 u + c2 u^2 and f/u is extremal at the ends
  * or at u = sqrt(c0/c2). */
@@ -97,10 +90,10 @@ static double horizon_near(const sweep_geom *g, int m, int n, double ref, int st
     for (int q = 0; q + 1 < nu; q++) {
       double ua = us[q], ub = us[q + 1], mid = 0.5 * (ua + ub);
       int m0 = (int)sweep_floor(m + sa * mid), n0 = (int)sweep_floor(n + t * mid);
-      double h00 = horizon_height(g, m0, n0), h10 = horizon_height(g, m0 + 1, n0);
+      double h00 = sweep_height(g, m0, n0), h10 = sweep_height(g, m0 + 1, n0);
       double h01, h11;
       if (t == 0) { h01 = h00; h11 = h10; }
-      else { h01 = horizon_height(g, m0, n0 + 1); h11 = horizon_height(g, m0 + 1, n0 + 1); }
+      else { h01 = sweep_height(g, m0, n0 + 1); h11 = sweep_height(g, m0 + 1, n0 + 1); }
       if (isnan(h00) || isnan(h10) || isnan(h01) || isnan(h11)) return best / g->step_m; /* off the map or a hole */
       double a0 = (double)(m - m0), b0 = (double)(n - n0);
       double A = h10 - h00, B = h01 - h00, G = h00 - h10 - h01 + h11;
@@ -203,9 +196,9 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
         if (on) {
           int n0 = (int)sweep_floor(p);
           double w = p - n0;
-          if (edge == DAYBAKE_EDGE_OPEN && n0 >= nn - 1) { n0 = nn - 1; y = horizon_height(&g, m, n0); }
+          if (edge == DAYBAKE_EDGE_OPEN && n0 >= nn - 1) { n0 = nn - 1; y = sweep_height(&g, m, n0); }
           else {
-            double y0 = horizon_height(&g, m, n0), y1 = w > 0 ? horizon_height(&g, m, n0 + 1) : y0;
+            double y0 = sweep_height(&g, m, n0), y1 = w > 0 ? sweep_height(&g, m, n0 + 1) : y0;
             y = (1.0 - w) * y0 + w * y1;
           }
         }
@@ -225,7 +218,7 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
           ab[nb] = 0.0; yb[nb++] = y_prev;
           if (nc < hi) {
             double a = (p_prev - nc) * inv_dp;
-            double y0 = horizon_height(&g, mp, (int)nc), y1 = horizon_height(&g, m, (int)nc);
+            double y0 = sweep_height(&g, mp, (int)nc), y1 = sweep_height(&g, m, (int)nc);
             ab[nb] = a; yb[nb++] = (1.0 - a) * y0 + a * y1;
           }
           ab[nb] = 1.0; yb[nb++] = y;
@@ -235,8 +228,8 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
               double pm = p_prev + (p - p_prev) * am;
               int nf = (int)sweep_floor(pm);
               double b = pm - nf;
-              double z0 = (1.0 - am) * horizon_height(&g, mp, nf) + am * horizon_height(&g, m, nf);
-              double z1 = (1.0 - am) * horizon_height(&g, mp, nf + 1) + am * horizon_height(&g, m, nf + 1);
+              double z0 = (1.0 - am) * sweep_height(&g, mp, nf) + am * sweep_height(&g, m, nf);
+              double z1 = (1.0 - am) * sweep_height(&g, mp, nf + 1) + am * sweep_height(&g, m, nf + 1);
               double zm = (1.0 - b) * z0 + b * z1;
               if (zm > 0.5 * (yb[q] + yb[q + 1])) {
                 px[2 * np] = ((double)(k - 1) + am) * L; px[2 * np + 1] = zm; np++;

@@ -78,6 +78,10 @@ static inline int sweep_edge_index(int k, int n, daybake_edge edge) {
 
 /* Height at (major m, minor n) through the edge mode; NaN off an open map or in a hole. */
 static inline double sweep_height(const sweep_geom *g, int m, int n) {
+  /* inside the map first: the hull and near-field loops read several heights per step, and the
+   * edge modes only matter at the border */
+  if ((unsigned)m < (unsigned)g->nm && (unsigned)n < (unsigned)g->nn)
+    return (double)g->h[(ptrdiff_t)m * g->sm + (ptrdiff_t)n * g->sn];
   int mm = sweep_edge_index(m, g->nm, g->edge), nn = sweep_edge_index(n, g->nn, g->edge);
   if (mm < 0 || nn < 0) return NAN;
   return (double)g->h[(ptrdiff_t)mm * g->sm + (ptrdiff_t)nn * g->sn];
