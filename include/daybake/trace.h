@@ -58,6 +58,8 @@ typedef struct daybake_trace_options {
                                    precomputed directions; 0 means 0.5 */
   double earth_radius_eff_m; /* > 0: Earth curvature with refraction, the target drops by
                                 d^2 / (2 R_eff) over horizontal distance d; 0: flat Earth */
+  int threads;               /* threads one call uses: 0 = OpenMP's default for the calling
+                                thread (omp_get_max_threads()), 1 = the calling thread alone */
 } daybake_trace_options;
 
 /* method SWEEPFAST (the default, chosen from the measured trade in the README), edge OPEN, hard
@@ -82,7 +84,9 @@ daybake_status daybake_tracer_prepare(daybake_tracer *t, const double *azimuths_
 const char *daybake_tracer_note(const daybake_tracer *t);
 
 /* Visibility in [0, 1] per sample (1 = sun fully visible, 0 = in cast shadow), row-major.
- * azimuth_deg is in grid space (north_offset already subtracted). Holes get 0. */
+ * azimuth_deg is in grid space (north_offset already subtracted). Holes get 0.
+ * Several threads may call this at once on one tracer (each with its own visibility buffer), once
+ * daybake_tracer_prepare has returned: a bake traces several frames at a time that way. */
 daybake_status daybake_tracer_shadow(daybake_tracer *t, double azimuth_deg, double elevation_deg,
                                      float *visibility, daybake_error *err);
 

@@ -131,7 +131,8 @@ static size_t horizon_slots(int width, int height, int sub) {
 }
 
 static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg,
-                                        int sub, int near, float *work, float *tan_out, daybake_error *err) {
+                                        int sub, int near, int threads, float *work, float *tan_out,
+                                        daybake_error *err) {
   trace_sun sun;
   trace_sun_init(&sun, azimuth_deg, 10.0);
   sweep_geom g;
@@ -163,7 +164,7 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
   long c_lo = (long)sweep_floor(fmin(0.0, span)) - 1, c_hi = (long)ceil(fmax(0.0, span)) + (long)sub * (nn - 1) + 1;
   long nlines = c_hi - c_lo + 1;
   int fail = 0;
-#pragma omp parallel
+#pragma omp parallel num_threads(threads)
   {
     /* hull (x, y) pairs, newest last; the line's points not yet in the hull (x, y) */
     double *hx = malloc((size_t)(nm + ext) * 16 * sizeof(double));
@@ -285,7 +286,7 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
     free(hx);
   }
   if (fail) { if (!work) free(th); return db_fail(err, DAYBAKE_E_NOMEM, "horizon: cannot allocate the hull stacks"); }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int m = 0; m < nm; m++) {
     int k = sa > 0 ? nm - 1 - m : m;
     double sk = St * (double)k;
@@ -317,9 +318,9 @@ static daybake_status horizon_map_lines(const daybake_heightmap *hm, daybake_edg
   return DAYBAKE_OK;
 }
 
-daybake_status horizon_map(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg, float *tan_out,
-                           daybake_error *err) {
-  return horizon_map_lines(hm, edge, azimuth_deg, HORIZON_SUBLINES, HORIZON_NEAR_STEPS, NULL, tan_out, err);
+daybake_status horizon_map(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg, int threads,
+                           float *tan_out, daybake_error *err) {
+  return horizon_map_lines(hm, edge, azimuth_deg, HORIZON_SUBLINES, HORIZON_NEAR_STEPS, threads, NULL, tan_out, err);
 }
 
 static daybake_status horizon_check(const daybake_trace_options *opt, daybake_error *err) {
@@ -456,10 +457,10 @@ static daybake_status horizon_prepare(void *state, const daybake_heightmap *hm, 
   }
   for (int q = 0; q < st->plan.count; q++) {
     daybake_status s = horizon_map_lines(hm, opt->edge, db_wrap360(st->plan.az_start_deg + st->rel[q]), HORIZON_SUBLINES,
-                                         HORIZON_NEAR_STEPS, work, tan_map, err);
+                                         HORIZON_NEAR_STEPS, trace_threads(opt), work, tan_map, err);
     if (s != DAYBAKE_OK) { free(work); free(tan_map); free(st->angles); st->angles = NULL; st->plan.count = 0; return s; }
     uint16_t *dst = st->angles + (size_t)q * npix;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(trace_threads(opt))
     for (long k = 0; k < (long)npix; k++) dst[k] = horizon_quantise(db_deg(atan((double)tan_map[k])));
   }
   free(work);
@@ -502,7 +503,7 @@ static daybake_status horizon_shadow(void *state, const daybake_heightmap *hm, c
       if (st->plan.count > 1 && hi == lo) hi = lo + 1;
       const uint16_t *a0 = st->angles + (size_t)q0 * npix;
       const uint16_t *a1 = st->plan.count > 1 ? st->angles + (size_t)hi * npix : a0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(trace_threads(opt))
       for (long k = 0; k < (long)npix; k++) {
         if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }
         double al = (1.0 - w) * horizon_dequantise(a0[k]) + w * horizon_dequantise(a1[k]);
@@ -513,9 +514,9 @@ static daybake_status horizon_shadow(void *state, const daybake_heightmap *hm, c
   }
   float *tan_map = db_alloc(npix, sizeof(float), err);
   if (!tan_map) return DAYBAKE_E_NOMEM;
-  daybake_status s = horizon_map(hm, opt->edge, sun->azimuth_deg, tan_map, err);
+  daybake_status s = horizon_map(hm, opt->edge, sun->azimuth_deg, trace_threads(opt), tan_map, err);
   if (s != DAYBAKE_OK) { free(tan_map); return s; }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(trace_threads(opt))
   for (long k = 0; k < (long)npix; k++) {
     if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }
     if (!soft) { visibility[k] = (double)tan_map[k] < sun->tan_el ? 1.0f : 0.0f; continue; }

@@ -30,9 +30,10 @@ void horizon_plan_make(const double *azimuths_deg, int count, double tolerance_d
                        int height, horizon_plan *plan);
 
 /* Horizon slope (tan of the horizon angle along azimuth_deg, grid space; -INFINITY where nothing
- * rises ahead) of every sample, by the hull sweep of horizon.c; flat Earth. tan_out: W*H. */
+ * rises ahead) of every sample, by the hull sweep of horizon.c; flat Earth. tan_out: W*H.
+ * threads: the team size (trace_threads). */
 #include "daybake/trace.h"
-daybake_status horizon_map(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg, float *tan_out,
-                           daybake_error *err);
+daybake_status horizon_map(const daybake_heightmap *hm, daybake_edge edge, double azimuth_deg, int threads,
+                           float *tan_out, daybake_error *err);
 
 #endif

@@ -72,7 +72,7 @@ static daybake_status march_shadow(void *state, const daybake_heightmap *hm,
   const double cells = opt->march_step_cells > 0 ? opt->march_step_cells : 1.0;
   const double step_m = cells / hypot(surf_snap_axis(sun->east) / hm->dx, surf_snap_axis(sun->south) / hm->dy);
 
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
   for (long j = 0; j < H; j++) {
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;

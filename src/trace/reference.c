@@ -43,7 +43,7 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
   const double tan_lo = tan(db_rad(el - r_deg));
   const double tan_hi = el + r_deg >= 90 ? INFINITY : tan(db_rad(el + r_deg));
 
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
   for (long j = 0; j < H; j++) {
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;

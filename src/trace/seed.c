@@ -29,6 +29,7 @@
  * Precision: heights and flags are float as in the listing; positions are computed in double
  * from the step count (px = X + n*sx) rather than accumulated, so long rays do not drift. */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 
 #include "trace/trace_internal.h"
@@ -37,6 +38,7 @@
 typedef struct seed_state {
   float *height; /* W*H heights in cell units of the current frame */
   float *flag;   /* W*H flag map: 0 unvisited, -1 lit (reached the edge), h >= 0 left-over */
+  atomic_flag busy; /* a call holds height/flag; a concurrent call allocates its own pair */
 } seed_state;
 
 static daybake_status seed_create(const daybake_heightmap *hm, const daybake_trace_options *opt,
@@ -47,6 +49,7 @@ static daybake_status seed_create(const daybake_heightmap *hm, const daybake_tra
   size_t n = (size_t)hm->width * (size_t)hm->height;
   seed_state *s = db_calloc(1, sizeof *s, err);
   if (!s) return DAYBAKE_E_NOMEM;
+  atomic_flag_clear(&s->busy);
   s->height = db_alloc(n, sizeof(float), err);
   s->flag = db_alloc(n, sizeof(float), err);
   if (!s->height || !s->flag) {
@@ -86,7 +89,13 @@ static daybake_status seed_shadow(void *state, const daybake_heightmap *hm, cons
   const double inv_2r = opt->earth_radius_eff_m > 0 ? 0.5 / opt->earth_radius_eff_m : 0.0;
   const double curv = inv_2r * L;                /* cell units per step^2 */
   const double d_max = surf_max_distance(hm, e, sun->east, sun->south);
-  float *height = st->height, *flag = st->flag;
+  const int own = !atomic_flag_test_and_set_explicit(&st->busy, memory_order_acquire);
+  float *height = own ? st->height : db_alloc(n, sizeof(float), err);
+  float *flag = own ? st->flag : db_alloc(n, sizeof(float), err);
+  if (!height || !flag) {
+    if (!own) { free(height); free(flag); }
+    return DAYBAKE_E_NOMEM;
+  }
   for (size_t k = 0; k < n; k++) {
     height[k] = (float)(((double)hm->h[k] - (double)hm->hmin) / L);
     flag[k] = 0.0f;
@@ -151,6 +160,8 @@ static daybake_status seed_shadow(void *state, const daybake_heightmap *hm, cons
       }
     }
   }
+  if (own) atomic_flag_clear_explicit(&st->busy, memory_order_release);
+  else { free(height); free(flag); }
   return DAYBAKE_OK;
 }
 

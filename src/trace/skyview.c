@@ -36,7 +36,7 @@ daybake_status daybake_sky_view(const daybake_heightmap *hm, daybake_edge edge, 
     /* Sector centres, offset by half a sector so that no direction runs exactly along a grid
      * axis on one side only (symmetric sampling of the circle). */
     double az = (d + 0.5) * 360.0 / directions;
-    daybake_status s = horizon_map(hm, edge, az, tan_map, err);
+    daybake_status s = horizon_map(hm, edge, az, trace_threads(NULL), tan_map, err);
     if (s != DAYBAKE_OK) { free(tan_map); free(acc); return s; }
     /* Summed in direction order per sample: the same bytes whatever the thread count. */
 #pragma omp parallel for schedule(static)

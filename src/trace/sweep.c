@@ -134,7 +134,7 @@ static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, con
    * it waits only for those (no barrier per line, which costs more than a small line's work on a
    * busy machine). The two-line ring is safe because a neighbour that finished line k-1 has also
    * finished reading line k-2, whose slot line k overwrites. */
-  int nthreads = omp_get_max_threads();
+  int nthreads = trace_threads(opt);
   if (nthreads > nn / 64) nthreads = nn / 64 > 1 ? nn / 64 : 1;
   int *progress = db_calloc((size_t)nthreads * SWEEP_PROGRESS_STRIDE, sizeof(int), err);
   if (!progress) { free(ring); return DAYBAKE_E_NOMEM; }

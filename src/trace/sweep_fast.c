@@ -85,7 +85,7 @@ static daybake_status sf_create(const daybake_heightmap *hm, const daybake_trace
   daybake_status bs = surf_blockmax_build(&st->bm, hm, opt->edge, err);
   if (bs != DAYBAKE_OK) { free(st->ht); free(st->nanline); free(st); return bs; }
   /* 32 x 32 tiles keep both sides of the transpose in cache. */
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(trace_threads(opt))
   for (long jb = 0; jb < (long)H; jb += 32)
     for (size_t ib = 0; ib < W; ib += 32)
       for (size_t j = (size_t)jb; j < H && j < (size_t)jb + 32; j++)
@@ -430,7 +430,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   float *ring = g.x_major ? db_alloc((size_t)SF_TILE * (size_t)nn, sizeof(float), err) : NULL;
   if (g.x_major && !ring) { free(buf); return DAYBAKE_E_NOMEM; }
   const int isa = sf_isa();
-  int nthreads = omp_get_max_threads();
+  int nthreads = trace_threads(opt);
   if (nthreads > nn / 256) nthreads = nn / 256 > 1 ? nn / 256 : 1;
   int *progress = db_calloc((size_t)nthreads * SWEEP_PROGRESS_STRIDE, sizeof(int), err);
   if (!progress) { free(buf); free(ring); return DAYBAKE_E_NOMEM; }

@@ -17,6 +17,10 @@ typedef struct trace_sun {
 
 void trace_sun_init(trace_sun *s, double azimuth_deg, double elevation_deg);
 
+/* The team size of a method's parallel regions for one call: opt->threads, or OpenMP's default
+ * for the calling thread when 0. */
+int trace_threads(const daybake_trace_options *opt);
+
 /* Every sample with a surface lit (1), holes 0: a zenith sun, which casts nothing. */
 void trace_visibility_all_lit(const daybake_heightmap *hm, float *visibility);
 

@@ -2,6 +2,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "trace/trace_internal.h"
 
@@ -43,6 +46,15 @@ void daybake_trace_options_default(daybake_trace_options *opt) {
   opt->sun_radius_deg = DAYBAKE_SUN_RADIUS_DEG;
   opt->march_step_cells = 1.0;
   opt->horizon_tolerance_deg = 0.5;
+}
+
+int trace_threads(const daybake_trace_options *opt) {
+  if (opt && opt->threads > 0) return opt->threads;
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
 }
 
 void trace_sun_init(trace_sun *s, double azimuth_deg, double elevation_deg) {
@@ -88,6 +100,8 @@ daybake_status daybake_tracer_create(const daybake_heightmap *hm, const daybake_
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: march step %g cells is outside (0, 16]", o.march_step_cells);
   if (!(o.horizon_tolerance_deg > 0 && o.horizon_tolerance_deg <= 45))
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: horizon tolerance %g deg is outside (0, 45]", o.horizon_tolerance_deg);
+  if (o.threads < 0)
+    return db_fail(err, DAYBAKE_E_INVALID, "tracer: %d is not a thread count", o.threads);
   if (!(o.earth_radius_eff_m >= 0) || !isfinite(o.earth_radius_eff_m))
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: effective Earth radius %g m is negative", o.earth_radius_eff_m);
 
