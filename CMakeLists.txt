@@ -11,7 +11,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 option(DAYBAKE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# A project that includes daybake with add_subdirectory gets the library, not our tests.
+option(DAYBAKE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(DAYBAKE_WERROR "Treat warnings as errors" OFF)
 
 # No -ffast-math anywhere: the precision policy (README, "Limits and edge cases") relies on IEEE
@@ -35,66 +40,127 @@ pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavut
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
-set(DAYBAKE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+set(DAYBAKE_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real DEMs used by tests and benchmarks (tests skip when absent)")
 
-# One static library per pipeline stage, so a stage and its tests build on their own.
+# The version header, generated from project(VERSION) and installed with the public headers.
+configure_file(cmake/version.h.in "${PROJECT_BINARY_DIR}/include/daybake/version.h" @ONLY)
+
+# Shipped data is looked up relative to the module at run time (src/core/datadir.c): these are
+# the hops from the library's and the program's install folders to share/daybake.
+file(RELATIVE_PATH DAYBAKE_LIBDIR_TO_DATADIR "${CMAKE_INSTALL_FULL_LIBDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/daybake")
+file(RELATIVE_PATH DAYBAKE_BINDIR_TO_DATADIR "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/daybake")
+
+# Each pipeline stage compiles once into an object library (PIC, so the same objects serve the
+# shared library); a static library per stage wraps them, so a stage and its tests link on their
+# own; libdaybake (shared and static) is all the stages' objects together.
+set(DAYBAKE_STAGES "")
 function(daybake_stage name)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;PACKAGES" ${ARGN})
   file(GLOB _src CONFIGURE_DEPENDS
-       "${CMAKE_SOURCE_DIR}/src/${name}/*.c" "${CMAKE_SOURCE_DIR}/src/${name}/*.cpp")
-  add_library(daybake_${name} STATIC ${_src})
-  target_include_directories(daybake_${name} PUBLIC "${CMAKE_SOURCE_DIR}/include" "${CMAKE_SOURCE_DIR}/src")
-  target_link_libraries(daybake_${name} PUBLIC ${ARG_DEPS} OpenMP::OpenMP_C m)
-  target_compile_definitions(daybake_${name} PRIVATE
+       "${PROJECT_SOURCE_DIR}/src/${name}/*.c" "${PROJECT_SOURCE_DIR}/src/${name}/*.cpp")
+  add_library(daybake_${name}_obj OBJECT ${_src})
+  set_target_properties(daybake_${name}_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(daybake_${name}_obj PUBLIC
+    "${PROJECT_SOURCE_DIR}/include" "${PROJECT_BINARY_DIR}/include" "${PROJECT_SOURCE_DIR}/src")
+  target_link_libraries(daybake_${name}_obj PUBLIC ${ARG_PACKAGES} OpenMP::OpenMP_C m)
+  target_compile_definitions(daybake_${name}_obj PRIVATE
     DAYBAKE_VERSION_STRING="${PROJECT_VERSION}"
-    DAYBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    DAYBAKE_INSTALL_DATADIR="${CMAKE_INSTALL_PREFIX}/share/daybake")
+    DAYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DAYBAKE_BUILD_DIR="${PROJECT_BINARY_DIR}"
+    DAYBAKE_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/daybake"
+    DAYBAKE_LIBDIR_TO_DATADIR="${DAYBAKE_LIBDIR_TO_DATADIR}"
+    DAYBAKE_BINDIR_TO_DATADIR="${DAYBAKE_BINDIR_TO_DATADIR}")
+  add_library(daybake_${name} STATIC)
+  target_link_libraries(daybake_${name} PUBLIC daybake_${name}_obj ${ARG_DEPS} ${ARG_PACKAGES})
+  set(DAYBAKE_STAGES ${DAYBAKE_STAGES} ${name} PARENT_SCOPE)
 endfunction()
 
 daybake_stage(core)
 daybake_stage(sun DEPS daybake_core)
-daybake_stage(terrain DEPS daybake_core PkgConfig::OIIO)
+daybake_stage(terrain DEPS daybake_core PACKAGES PkgConfig::OIIO OpenMP::OpenMP_CXX)
 daybake_stage(trace DEPS daybake_terrain daybake_core)
-daybake_stage(color DEPS daybake_core PkgConfig::OCIO)
-daybake_stage(encode DEPS daybake_color daybake_core PkgConfig::OIIO PkgConfig::FFMPEG PkgConfig::XXHASH)
-daybake_stage(scene DEPS daybake_encode daybake_trace daybake_sun daybake_terrain daybake_color daybake_core PkgConfig::INIH)
-target_link_libraries(daybake_color PUBLIC OpenMP::OpenMP_CXX)
+daybake_stage(color DEPS daybake_core PACKAGES PkgConfig::OCIO OpenMP::OpenMP_CXX)
+daybake_stage(encode DEPS daybake_color daybake_core PACKAGES PkgConfig::OIIO PkgConfig::FFMPEG PkgConfig::XXHASH)
+daybake_stage(scene DEPS daybake_encode daybake_trace daybake_sun daybake_terrain daybake_color daybake_core PACKAGES PkgConfig::INIH)
 
 # The built-in default scene is presets/default.ini compiled in, so `daybake bake` with no preset
 # and the shipped file can never disagree.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/presets/default.ini")
-file(READ "${CMAKE_SOURCE_DIR}/presets/default.ini" _default_ini)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/presets/default.ini")
+file(READ "${PROJECT_SOURCE_DIR}/presets/default.ini" _default_ini)
 string(REPLACE "\\" "\\\\" _default_ini "${_default_ini}")
 string(REPLACE "\"" "\\\"" _default_ini "${_default_ini}")
 string(REPLACE "\n" "\\n\"\n  \"" _default_ini "${_default_ini}")
-file(WRITE "${CMAKE_BINARY_DIR}/generated/scene/default_scene.h.in"
+file(WRITE "${PROJECT_BINARY_DIR}/generated/scene/default_scene.h.in"
   "/* Generated from presets/default.ini by CMake: do not edit. */\n"
   "static const char daybake_default_scene_ini[] =\n  \"${_default_ini}\";\n")
-configure_file("${CMAKE_BINARY_DIR}/generated/scene/default_scene.h.in"
-               "${CMAKE_BINARY_DIR}/generated/scene/default_scene.h" COPYONLY)
-target_include_directories(daybake_scene PRIVATE "${CMAKE_BINARY_DIR}/generated")
+configure_file("${PROJECT_BINARY_DIR}/generated/scene/default_scene.h.in"
+               "${PROJECT_BINARY_DIR}/generated/scene/default_scene.h" COPYONLY)
+target_include_directories(daybake_scene_obj PRIVATE "${PROJECT_BINARY_DIR}/generated")
 
-target_link_libraries(daybake_terrain PUBLIC OpenMP::OpenMP_CXX)
 
-# The whole library as one archive for users of the C API.
-add_library(daybake INTERFACE)
-target_link_libraries(daybake INTERFACE daybake_scene)
+# libdaybake: the public C API (include/daybake/), shared (soname = major version, exports only
+# daybake_* through cmake/daybake.map) and static (PIC, for plugins and static programs).
+set(_daybake_objects "")
+set(_daybake_packages PkgConfig::OIIO PkgConfig::OCIO PkgConfig::FFMPEG PkgConfig::INIH PkgConfig::XXHASH
+    OpenMP::OpenMP_C OpenMP::OpenMP_CXX m)
+foreach(_stage ${DAYBAKE_STAGES})
+  list(APPEND _daybake_objects $<TARGET_OBJECTS:daybake_${_stage}_obj>)
+endforeach()
+add_library(daybake SHARED ${_daybake_objects})
+add_library(daybake_static STATIC ${_daybake_objects})
+foreach(_lib daybake daybake_static)
+  target_include_directories(${_lib} PUBLIC
+    "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include;${PROJECT_BINARY_DIR}/include>"
+    "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+endforeach()
+target_link_libraries(daybake PRIVATE ${_daybake_packages})
+# A C program linking the archive needs the C++ runtime of the two adapters, and OpenMP's C flags
+# only (its CXX component cannot be found by a project that enables C alone).
+list(REMOVE_ITEM _daybake_packages OpenMP::OpenMP_CXX)
+list(APPEND _daybake_packages stdc++)
+foreach(_p ${_daybake_packages})
+  target_link_libraries(daybake_static INTERFACE $<LINK_ONLY:${_p}>)
+endforeach()
+set_target_properties(daybake PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LINK_DEPENDS "${PROJECT_SOURCE_DIR}/cmake/daybake.map")
+target_link_options(daybake PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/daybake.map" "LINKER:--no-undefined")
+set_target_properties(daybake_static PROPERTIES OUTPUT_NAME daybake)
+add_library(daybake::daybake ALIAS daybake)
+add_library(daybake::daybake_static ALIAS daybake_static)
 
 # The CLI: its commands as a library (so that tests/cli can link them), main.c as the program.
-file(GLOB _cli_src CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/cli/*.c")
-list(REMOVE_ITEM _cli_src "${CMAKE_SOURCE_DIR}/src/cli/main.c")
+file(GLOB _cli_src CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/cli/*.c")
+list(REMOVE_ITEM _cli_src "${PROJECT_SOURCE_DIR}/src/cli/main.c")
 add_library(daybake_clicmd STATIC ${_cli_src})
 target_link_libraries(daybake_clicmd PUBLIC daybake_scene)
-target_compile_definitions(daybake_clicmd PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_executable(daybake_cli "${CMAKE_SOURCE_DIR}/src/cli/main.c")
-set_target_properties(daybake_cli PROPERTIES OUTPUT_NAME daybake RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")
+target_compile_definitions(daybake_clicmd PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(daybake_cli "${PROJECT_SOURCE_DIR}/src/cli/main.c")
+set_target_properties(daybake_cli PROPERTIES OUTPUT_NAME daybake RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 target_link_libraries(daybake_cli PRIVATE daybake_clicmd)
-target_compile_definitions(daybake_cli PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(daybake_cli PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-install(TARGETS daybake_cli RUNTIME DESTINATION bin)
-install(DIRECTORY presets/ DESTINATION share/daybake/presets)
-install(DIRECTORY include/daybake DESTINATION include)
+install(TARGETS daybake_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS daybake daybake_static EXPORT daybakeTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY presets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/daybake/presets)
+install(DIRECTORY include/daybake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES "${PROJECT_BINARY_DIR}/include/daybake/version.h" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/daybake)
+install(EXPORT daybakeTargets NAMESPACE daybake:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/daybake)
+configure_package_config_file(cmake/daybakeConfig.cmake.in "${PROJECT_BINARY_DIR}/daybakeConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/daybake)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/daybakeConfigVersion.cmake"
+  COMPATIBILITY SameMajorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/daybakeConfig.cmake" "${PROJECT_BINARY_DIR}/daybakeConfigVersion.cmake"
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/daybake)
+# daybake.pc finds its prefix from its own folder (${pcfiledir}), so a moved prefix still works.
+file(RELATIVE_PATH DAYBAKE_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+string(REGEX REPLACE "/$" "" DAYBAKE_PC_TO_PREFIX "${DAYBAKE_PC_TO_PREFIX}")
+configure_file(cmake/daybake.pc.in "${PROJECT_BINARY_DIR}/daybake.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/daybake.pc" DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-enable_testing()
-add_subdirectory(tests)
+if(DAYBAKE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -10,15 +10,16 @@ set(_stage_libs
   encode daybake_encode
   scene daybake_scene
   cli daybake_clicmd
-  bench daybake_scene)
+  bench daybake_scene
+  lib daybake_scene)
 
 add_library(daybake_testutil INTERFACE)
 target_include_directories(daybake_testutil INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(daybake_testutil INTERFACE
   DAYBAKE_SHARED_DATA="${DAYBAKE_SHARED_DATA}"
-  DAYBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  DAYBAKE_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
-file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/test-tmp")
+  DAYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DAYBAKE_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/test-tmp")
 
 list(LENGTH _stage_libs _n)
 math(EXPR _last "${_n} - 1")
@@ -43,6 +44,6 @@ foreach(_i RANGE 0 ${_last} 2)
     add_test(NAME ${_stage}/${_name} COMMAND bash ${_s})
     set_tests_properties(${_stage}/${_name} PROPERTIES SKIP_RETURN_CODE 77 LABELS "e2e;${_stage}"
       TIMEOUT 300
-      ENVIRONMENT "DAYBAKE_BIN=$<TARGET_FILE:daybake_cli>;DAYBAKE_SHARED_DATA=${DAYBAKE_SHARED_DATA};DAYBAKE_SOURCE_DIR=${CMAKE_SOURCE_DIR};DAYBAKE_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp")
+      ENVIRONMENT "DAYBAKE_BIN=$<TARGET_FILE:daybake_cli>;DAYBAKE_SHARED_DATA=${DAYBAKE_SHARED_DATA};DAYBAKE_SOURCE_DIR=${PROJECT_SOURCE_DIR};DAYBAKE_TEST_TMP=${PROJECT_BINARY_DIR}/test-tmp;DAYBAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
 endforeach()

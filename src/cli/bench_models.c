@@ -99,7 +99,7 @@ int bench_models(int argc, char **argv) {
   }
   char def[4096];
   if (!preset) {
-    snprintf(def, sizeof def, "%s/presets/montblanc.ini", DAYBAKE_SOURCE_DIR);
+    db_data_path("presets/montblanc.ini", def, sizeof def);
     preset = def;
   }
   daybake_status s = daybake_scene_load(sc, preset, &err);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <mutex>
 #include <string>
 
 #include "core/internal.h"
@@ -40,13 +41,11 @@ constexpr size_t kGreyChunk = 1024;
 }  // namespace
 
 extern "C" const char *daybake_color_shipped_config(void) {
-  /* A build runs from its source tree; an installed binary finds the copy under share/. The source
-   * tree wins when both exist so a developer's edits to the config take effect without installing. */
-  static const char *source = DAYBAKE_SOURCE_DIR "/presets/ocio/config.ocio";
-  static const char *installed = DAYBAKE_INSTALL_DATADIR "/presets/ocio/config.ocio";
-  if (file_readable(source)) return source;
-  if (file_readable(installed)) return installed;
-  return source; /* neither exists: report the source path in the error */
+  /* Looked up once (db_data_path: relative to the installed library or program first). */
+  static std::once_flag once;
+  static char path[4096];
+  std::call_once(once, [] { db_data_path("presets/ocio/config.ocio", path, sizeof path); });
+  return path;
 }
 
 extern "C" daybake_status daybake_color_config_open(const char *path, daybake_color_config **out,

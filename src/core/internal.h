@@ -47,6 +47,11 @@ daybake_status db_mkdir_parents(const char *path, daybake_error *err);
 /* mkdir -p for path itself. */
 daybake_status db_mkdir_p(const char *path, daybake_error *err);
 
+/* The path of a shipped data file ("presets/ocio/config.ocio") in the first place that has it
+ * (datadir.c says which places, in order). Returns 1 when found; else 0 with out holding the
+ * installed location, for the error message. */
+int db_data_path(const char *relative, char *out, size_t size);
+
 /* Growable string buffer, used for JSON and CSV output. */
 typedef struct db_buf { char *data; size_t len, cap; int failed; } db_buf;
 void db_buf_printf(db_buf *b, const char *fmt, ...) DB_PRINTF(2, 3);
