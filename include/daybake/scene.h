@@ -102,6 +102,9 @@ daybake_status daybake_scene_default(daybake_scene *scene, daybake_error *err);
 /* Key defaults, then the preset file. Unknown sections/keys and malformed values are errors
  * naming the file, line and key. Relative paths in the file resolve against its folder. */
 daybake_status daybake_scene_load(daybake_scene *scene, const char *path, daybake_error *err);
+/* Key defaults, then preset text held in memory (same rules as daybake_scene_load; `label`
+ * names it in messages; relative paths stay relative to the current folder). */
+daybake_status daybake_scene_parse(daybake_scene *scene, const char *text, const char *label, daybake_error *err);
 /* One "section.key=value" override (relative paths resolve against the current folder). */
 daybake_status daybake_scene_set(daybake_scene *scene, const char *assignment, daybake_error *err);
 /* Cross-key checks (e.g. step and frames both set). */

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cli/commands.h"
+#include "core/internal.h"
 #include "daybake/error.h"
 
 void cli_error(const char *fmt, ...) {
@@ -19,15 +20,7 @@ void cli_error(const char *fmt, ...) {
   va_end(ap);
 }
 
-int cli_parse_double(const char *text, double *out) {
-  if (!text || !*text) return -1;
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  if (*end || errno == ERANGE || !isfinite(v)) return -1;
-  *out = v;
-  return 0;
-}
+int cli_parse_double(const char *text, double *out) { return text ? db_parse_decimal(text, out) : -1; }
 
 int cli_parse_int(const char *text, int *out) {
   if (!text || !*text) return -1;

@@ -38,6 +38,10 @@ static inline double db_deg(double rad) { return rad * (180.0 / DB_PI); }
 /* Wrap an angle in degrees into [0, 360). */
 double db_wrap360(double deg);
 
+/* A whole string in plain decimal notation, [+-]digits[.digits][e[+-]digits] (no hex, inf, nan
+ * or surrounding space, which strtod alone would accept), as a finite double. 0 on success. */
+int db_parse_decimal(const char *s, double *out);
+
 /* Write a file atomically: data goes to "path.tmp" and is renamed over path, so a reader never
  * sees a half-written file and a failure leaves the old file (if any) in place. */
 daybake_status db_write_file_atomic(const char *path, const void *data, size_t size, daybake_error *err);

@@ -150,3 +150,28 @@ void db_buf_free(db_buf *b) {
   b->len = b->cap = 0;
   b->failed = 0;
 }
+
+int db_parse_decimal(const char *s, double *out) {
+  const char *p = s;
+  if (*p == '+' || *p == '-') p++;
+  int digits = 0;
+  while (*p >= '0' && *p <= '9') { p++; digits++; }
+  if (*p == '.') {
+    p++;
+    while (*p >= '0' && *p <= '9') { p++; digits++; }
+  }
+  if (!digits) return -1;
+  if (*p == 'e' || *p == 'E') {
+    p++;
+    if (*p == '+' || *p == '-') p++;
+    if (!(*p >= '0' && *p <= '9')) return -1;
+    while (*p >= '0' && *p <= '9') p++;
+  }
+  if (*p) return -1;
+  errno = 0;
+  double d = strtod(s, NULL);
+  if (errno == ERANGE && fabs(d) > 1.0) return -1; /* overflow; underflow to ~0 is fine */
+  if (!isfinite(d)) return -1;
+  *out = d;
+  return 0;
+}

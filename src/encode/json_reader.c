@@ -1,6 +1,8 @@
 /* Strict recursive-descent JSON parser behind json_reader.h (see there for why it exists). */
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -173,6 +175,29 @@ static int push(parser *p, db_json *v, size_t *cap) {
   return 0;
 }
 
+static int compare_keys(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* RFC 8259 leaves duplicate member names to the reader; a manifest with two "frames" would
+ * verify one list and show another, so they are refused (sorted: objects may be large). */
+static int check_duplicates(parser *p, const db_json *v) {
+  if (v->count < 2) return 0;
+  char **sorted = malloc(v->count * sizeof *sorted);
+  if (!sorted) return nomem(p);
+  memcpy(sorted, v->keys, v->count * sizeof *sorted);
+  qsort(sorted, v->count, sizeof *sorted, compare_keys);
+  const char *dup = NULL;
+  for (size_t i = 1; i < v->count && !dup; i++)
+    if (!strcmp(sorted[i - 1], sorted[i])) dup = sorted[i];
+  int r = 0;
+  if (dup) {
+    char what[120];
+    snprintf(what, sizeof what, "duplicate member name \"%.80s\" in the object", dup);
+    r = bad(p, v->offset, what);
+  }
+  free(sorted);
+  return r;
+}
+
 static int parse_container(parser *p, db_json *v, int depth) {
   int object = v->type == DB_JSON_OBJECT;
   char close = object ? '}' : ']';
@@ -199,7 +224,7 @@ static int parse_container(parser *p, db_json *v, int depth) {
     skip_ws(p);
     int c = peek(p);
     if (c == ',') { p->pos++; continue; }
-    if (c == close) { p->pos++; return 0; }
+    if (c == close) { p->pos++; return object ? check_duplicates(p, v) : 0; }
     return bad(p, p->pos, object ? "expected ',' or '}'" : "expected ',' or ']'");
   }
 }
@@ -263,4 +288,13 @@ const db_json *db_json_member(const db_json *obj, const char *key) {
   for (size_t i = 0; i < obj->count; i++)
     if (strcmp(obj->keys[i], key) == 0) return &obj->items[i];
   return NULL;
+}
+
+int db_json_int(const db_json *v, int min, int max, int *out) {
+  if (!v || v->type != DB_JSON_NUMBER) return -1;
+  double d = v->number;
+  /* compared as doubles first: converting an out-of-range double to int is undefined */
+  if (!(d >= (double)min && d <= (double)max) || d != floor(d)) return -1;
+  *out = (int)d;
+  return 0;
 }

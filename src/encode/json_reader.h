@@ -23,12 +23,17 @@ struct db_json {
   size_t offset;       /* byte offset of the value in the text, for messages */
 };
 
-/* Parses exactly one JSON value (surrounded by optional whitespace) from text[0..len).
+/* Parses exactly one JSON value (surrounded by optional whitespace) from text[0..len); an object
+ * with two members of one name is refused.
  * `name` (a file name) prefixes error messages: "NAME: malformed JSON at byte N: ...". */
 daybake_status db_json_parse(const char *text, size_t len, const char *name, db_json **out, daybake_error *err);
 void db_json_free(db_json *v);
 
 /* The first member named key of an object, or NULL (also when obj is not an object). */
 const db_json *db_json_member(const db_json *obj, const char *key);
+
+/* A number that is a whole value in [min, max], as an int: 0, else -1 (also for NULL and
+ * non-numbers). Every double from JSON becomes an int through here. */
+int db_json_int(const db_json *v, int min, int max, int *out);
 
 #endif

@@ -1,6 +1,7 @@
 /* `daybake verify`: re-decodes every frame file a manifest lists and compares checksums, so a
  * user can tell whether a baked set on disk is still exactly what was baked. */
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,9 +91,10 @@ daybake_status daybake_verify(const char *manifest_path, daybake_verify_report *
     const db_json *index = db_json_member(fr, "index"), *file = db_json_member(fr, "file");
     const db_json *sum = db_json_member(fr, "checksum"), *type = db_json_member(fr, "checksum_type");
     const char *problem = NULL;
+    int ix;
     if (fr->type != DB_JSON_OBJECT) problem = "is not an object";
-    else if (!index || index->type != DB_JSON_NUMBER || index->number != (double)(int)index->number)
-      problem = "has no integer \"index\"";
+    else if (db_json_int(index, 0, INT_MAX, &ix) != 0)
+      problem = "has no \"index\" that is an integer in 0 .. 2147483647";
     else if (file && file->type != DB_JSON_STRING) problem = "has a \"file\" that is not a string";
     else if (sum && (sum->type != DB_JSON_STRING || !is_hex32(sum->string)))
       problem = "has a \"checksum\" that is not 32 lowercase hex digits";
@@ -108,7 +110,8 @@ daybake_status daybake_verify(const char *manifest_path, daybake_verify_report *
   for (size_t i = 0; i < frames->count; i++) {
     const db_json *fr = &frames->items[i];
     const db_json *file = db_json_member(fr, "file"), *sum = db_json_member(fr, "checksum");
-    int index = (int)db_json_member(fr, "index")->number;
+    int index = 0;
+    db_json_int(db_json_member(fr, "index"), 0, INT_MAX, &index); /* checked above */
     report->frames++;
     if (!sum) continue; /* a frame only a video or texture array holds: nothing to decode here */
     report->checked++;

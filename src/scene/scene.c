@@ -52,8 +52,8 @@ static const key_def keys[] = {
   {{"sun", "date", "YYYY-MM-DD", "2026-06-21", "", "local date of the day to bake (years -2000..6000)"}, K_STR, F(sun.date), 0, 0},
   {{"sun", "start", "time", "sunrise", "", "HH:MM[:SS], sunrise, sunset or noon (solar transit), local time"}, K_STR, F(sun.start), 0, 0},
   {{"sun", "end", "time", "sunset", "", "HH:MM[:SS] (24:00 allowed), sunrise, sunset or noon"}, K_STR, F(sun.end), 0, 0},
-  {{"sun", "step", "number", "30", "minutes", "time between frames (frames at start + k*step up to end); 0 when sun.frames is used"}, K_DOUBLE, F(sun.step), 0, 1440},
-  {{"sun", "frames", "int", "0", "", "number of frames evenly spaced from start to end inclusive (overrides step)"}, K_INT, F(sun.frames), 0, 100000},
+  {{"sun", "step", "number", "30", "minutes", "time between frames (frames at start + k*step up to end); ignored when sun.frames > 0"}, K_DOUBLE, F(sun.step), 0, 1440},
+  {{"sun", "frames", "int", "0", "", "number of frames evenly spaced from start to end inclusive; > 0 overrides sun.step"}, K_INT, F(sun.frames), 0, 100000},
   {{"sun", "pressure", "number", "1013.25", "hPa", "annual mean pressure, for refraction"}, K_DOUBLE, F(sun.pressure), 1, 2000},
   {{"sun", "temperature", "number", "15", "C", "annual mean temperature, for refraction"}, K_DOUBLE, F(sun.temperature), -100, 100},
   {{"sun", "delta_t", "number|auto", "auto", "s", "TT - UT1; auto = Espenak & Meeus model"}, K_DELTAT, F(sun.delta_t), -1e6, 1e6},
@@ -121,15 +121,13 @@ static void trim(char *s) {
   if (i) memmove(s, s + i, n - i + 1);
 }
 
-static int parse_number(const char *v, double *out) {
-  if (!*v) return -1;
-  char *end;
-  errno = 0;
-  double d = strtod(v, &end);
-  while (*end && isspace((unsigned char)*end)) end++;
-  if (*end || errno == ERANGE || !isfinite(d)) return -1;
-  *out = d;
-  return 0;
+static int parse_number(const char *v, double *out) { return db_parse_decimal(v, out); }
+
+/* [+-]digits: integer keys take no fraction or exponent. */
+static int parse_integer(const char *v, double *out) {
+  const char *p = v + (*v == '+' || *v == '-');
+  if (!*p || strspn(p, "0123456789") != strlen(p)) return -1;
+  return db_parse_decimal(v, out);
 }
 
 static int parse_bool(const char *v, int *out) {
@@ -182,7 +180,7 @@ static daybake_status set_key(daybake_scene *sc, const key_def *k, const char *v
   }
   case K_INT: case K_I64: case K_U64: {
     double d;
-    if (parse_number(value, &d) != 0 || d != floor(d)) return BAD("an integer");
+    if (parse_integer(value, &d) != 0) return BAD("a decimal integer");
     if (k->type == K_U64) {
       if (d < 0 || d > 1.8e19) return BAD("a non-negative integer");
       char *end;
@@ -211,18 +209,15 @@ static daybake_status set_key(daybake_scene *sc, const key_def *k, const char *v
     double c[3];
     char *p = value;
     for (int i = 0; i < 3; i++) {
-      char *end;
-      errno = 0;
-      c[i] = strtod(p, &end);
-      if (end == p || errno == ERANGE || !isfinite(c[i]) || c[i] < 0) return BAD("three non-negative numbers r,g,b");
-      p = end;
-      while (isspace((unsigned char)*p)) p++;
-      if (i < 2) {
-        if (*p != ',') return BAD("three non-negative numbers r,g,b");
-        p++;
-      }
+      char part[64];
+      size_t len = i < 2 ? strcspn(p, ",") : strlen(p);
+      if ((i < 2 && p[len] != ',') || len >= sizeof part) return BAD("three non-negative numbers r,g,b");
+      memcpy(part, p, len);
+      part[len] = 0;
+      trim(part);
+      if (parse_number(part, &c[i]) != 0 || c[i] < 0) return BAD("three non-negative numbers r,g,b");
+      p += len + (i < 2);
     }
-    if (*p) return BAD("three non-negative numbers r,g,b");
     memcpy(field, c, sizeof c);
     return DAYBAKE_OK;
   }
@@ -292,87 +287,141 @@ void daybake_scene_init(daybake_scene *sc) {
   }
 }
 
+/* inih (Debian's build: fixed line buffer, no line numbers in the handler, inline comments only
+ * for ';') is fed through ini_parse_stream with this reader, which sees every raw line: it refuses
+ * a line longer than inih's buffer (inih would silently parse its tail as a line of its own),
+ * checks section headers (inih reports nothing for a header with no keys under it), and keeps
+ * the line number and indentation the handler needs for its messages, duplicate keys and
+ * continuation lines. */
 typedef struct ini_ctx {
   daybake_scene *scene;
-  const char *path;
-  const char *base;
+  const char *label, *base;
   daybake_error *err;
   daybake_status status;
-  char last_key[160]; /* for multi-line continuation of sun.keyframes */
+  int fail_line;      /* line of the error in status */
+  const char *rest;   /* text not yet handed to inih */
+  int line;           /* number of the line last handed to inih */
+  int indented;       /* that line starts with a space or tab */
+  int last_key;       /* key of the previous key line in this section, -1 = none */
+  int key_line[NKEYS]; /* line that set each key in this text, 0 = not set */
 } ini_ctx;
 
-/* Debian's inih is built without line numbers in the handler; ini_parse_string returns the first
- * failing line, which the caller prefixes. */
-static int scene_ini_handler(void *user, const char *section, const char *name, const char *value) {
+static daybake_status ini_fail_here(ini_ctx *c, daybake_status s) {
+  c->status = s;
+  c->fail_line = c->line;
+  db_fail_prefix(c->err, "%s:%d: ", c->label, c->line);
+  return s;
+}
+
+static daybake_status check_section_line(ini_ctx *c, const char *line, size_t n) {
+  const char *q = line;
+  while (q < line + n && isspace((unsigned char)*q)) q++;
+  if (q == line + n || *q != '[') return DAYBAKE_OK;
+  c->last_key = -1;
+  const char *close = memchr(q, ']', (size_t)(line + n - q));
+  if (!close) return ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "malformed section header (no ']')"));
+  char name[64];
+  size_t m = (size_t)(close - q - 1);
+  if (m >= sizeof name) m = sizeof name - 1;
+  memcpy(name, q + 1, m);
+  name[m] = 0;
+  trim(name);
+  if (!section_known(name))
+    return ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "unknown section [%s] (known: terrain, sun, light, output)", name));
+  return DAYBAKE_OK;
+}
+
+static char *ini_read_line(char *str, int num, void *stream) {
+  ini_ctx *c = stream;
+  if (c->status != DAYBAKE_OK || !*c->rest) return NULL;
+  const char *eol = strchr(c->rest, '\n');
+  size_t n = eol ? (size_t)(eol - c->rest) + 1 : strlen(c->rest);
+  size_t content = n;
+  if (content && c->rest[content - 1] == '\n') content--;
+  if (content && c->rest[content - 1] == '\r') content--;
+  c->line++;
+  /* ini.h: the buffer must hold the longest line plus '\r', '\n' and the terminating NUL. */
+  int limit = num - 3;
+  if (content > (size_t)(limit > 0 ? limit : 0)) {
+    ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "line is %zu characters long, more than inih's limit of %d "
+                             "(split sun.keyframes over indented lines; shorten comments)", content, limit));
+    return NULL;
+  }
+  if (check_section_line(c, c->rest, content) != DAYBAKE_OK) return NULL;
+  memcpy(str, c->rest, n);
+  str[n] = 0;
+  c->indented = c->rest[0] == ' ' || c->rest[0] == '\t';
+  c->rest += n;
+  return str;
+}
+
+/* '#' and ';' at the start of a value or after whitespace start a comment (inih itself cuts only
+ * at ';' after whitespace). */
+static void strip_inline_comment(char *v) {
+  for (char *p = v; *p; p++)
+    if ((*p == '#' || *p == ';') && (p == v || isspace((unsigned char)p[-1]))) { *p = 0; break; }
+  trim(v);
+}
+
+static int scene_ini_handler(void *user, const char *section, const char *name, const char *value_in) {
   ini_ctx *c = user;
   if (c->status != DAYBAKE_OK) return 0;
   if (!*section) {
-    c->status = db_fail(c->err, DAYBAKE_E_INVALID, "key '%s' is outside any section", name);
+    ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "key '%s' is outside any section", name));
     return 0;
   }
-  if (!section_known(section)) {
-    c->status = db_fail(c->err, DAYBAKE_E_INVALID, "unknown section [%s] (known: terrain, sun, light, output)", section);
+  if (!section_known(section)) { /* e.g. "[ sun ]": inih keeps the spaces */
+    ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "unknown section [%s] (known: terrain, sun, light, output)", section));
     return 0;
   }
   const key_def *k = find_key(section, name);
   if (!k) {
-    c->status = db_fail(c->err, DAYBAKE_E_INVALID, "unknown key %s.%s", section, name);
+    ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "unknown key %s.%s", section, name));
     return 0;
   }
-  char id[160];
-  snprintf(id, sizeof id, "%s.%s", section, name);
+  int ki = (int)(k - keys);
+  char value[2048];
+  if (snprintf(value, sizeof value, "%s", value_in) >= (int)sizeof value) {
+    ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "%s.%s: value is too long", section, name));
+    return 0;
+  }
+  strip_inline_comment(value);
+  /* inih hands an indented line after a key line to the handler as that key again. */
+  int continuation = c->indented && c->last_key == ki;
   daybake_status s;
-  if (k->type == K_STR && !strcmp(id, "sun.keyframes") && !strcmp(id, c->last_key) && c->scene->sun.keyframes[0]) {
-    /* inih delivers an indented continuation line as the same key again: append it. */
+  if (continuation) {
+    if (k->type != K_STR || strcmp(section, "sun") || strcmp(name, "keyframes")) {
+      ini_fail_here(c, db_fail(c->err, DAYBAKE_E_INVALID, "indented line continues %s.%s, which takes one line "
+                               "(only sun.keyframes continues; remove the indentation for a new key)", section, name));
+      return 0;
+    }
+    if (!*value) return 1;
     char joined[sizeof c->scene->sun.keyframes];
-    int n = snprintf(joined, sizeof joined, "%s; %s", c->scene->sun.keyframes, value);
+    int n = c->scene->sun.keyframes[0]
+                ? snprintf(joined, sizeof joined, "%s; %s", c->scene->sun.keyframes, value)
+                : snprintf(joined, sizeof joined, "%s", value);
     if (n < 0 || (size_t)n >= sizeof joined) s = db_fail(c->err, DAYBAKE_E_INVALID, "sun.keyframes: value is too long");
     else s = set_key(c->scene, k, joined, c->base, c->err);
+  } else if (c->key_line[ki]) {
+    s = db_fail(c->err, DAYBAKE_E_INVALID, "%s.%s is set twice (first on line %d); each key once per file",
+                section, name, c->key_line[ki]);
   } else {
+    c->key_line[ki] = c->line;
     s = set_key(c->scene, k, value, c->base, c->err);
   }
-  snprintf(c->last_key, sizeof c->last_key, "%s", id);
-  if (s != DAYBAKE_OK) { c->status = s; return 0; }
+  c->last_key = ki;
+  if (s != DAYBAKE_OK) { ini_fail_here(c, s); return 0; }
   return 1;
-}
-
-/* inih reports nothing for a section header with no keys under it, so headers are checked here. */
-static daybake_status check_sections(const char *text, const char *label, daybake_error *err) {
-  int line = 1;
-  for (const char *p = text; *p; line++) {
-    const char *eol = strchr(p, '\n');
-    size_t n = eol ? (size_t)(eol - p) : strlen(p);
-    const char *q = p;
-    while (q < p + n && isspace((unsigned char)*q)) q++;
-    if (q < p + n && *q == '[') {
-      const char *close = memchr(q, ']', (size_t)(p + n - q));
-      if (!close) return db_fail(err, DAYBAKE_E_INVALID, "%s:%d: malformed section header (no ']')", label, line);
-      char name[64];
-      size_t m = (size_t)(close - q - 1);
-      if (m >= sizeof name) m = sizeof name - 1;
-      memcpy(name, q + 1, m);
-      name[m] = 0;
-      trim(name);
-      if (!section_known(name))
-        return db_fail(err, DAYBAKE_E_INVALID, "%s:%d: unknown section [%s] (known: terrain, sun, light, output)", label, line, name);
-    }
-    p = eol ? eol + 1 : p + n;
-  }
-  return DAYBAKE_OK;
 }
 
 static daybake_status parse_ini_string(daybake_scene *sc, const char *text, const char *label,
                                        const char *base, daybake_error *err) {
-  daybake_status s = check_sections(text, label, err);
-  if (s != DAYBAKE_OK) return s;
-  ini_ctx c = {sc, label, base, err, DAYBAKE_OK, ""};
-  int r = ini_parse_string(text, scene_ini_handler, &c);
-  if (c.status != DAYBAKE_OK) {
-    if (r > 0) db_fail_prefix(err, "%s:%d: ", label, r);
-    else db_fail_prefix(err, "%s: ", label);
-    return c.status;
-  }
-  if (r > 0) return db_fail(err, DAYBAKE_E_INVALID, "%s:%d: malformed line (expected [section] or key = value, at most 199 characters)", label, r);
+  ini_ctx c = {.scene = sc, .label = label, .base = base, .err = err, .status = DAYBAKE_OK,
+               .rest = text, .last_key = -1};
+  int r = ini_parse_stream(ini_read_line, &c, scene_ini_handler, &c);
+  /* inih returns its first failing line: a malformed line before ours comes first. */
+  if (c.status != DAYBAKE_OK && !(r > 0 && r < c.fail_line)) return c.status;
+  if (r > 0) return db_fail(err, DAYBAKE_E_INVALID, "%s:%d: malformed line (expected [section] or key = value)", label, r);
   if (r < 0) return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot parse (out of memory)", label);
   return DAYBAKE_OK;
 }
@@ -421,6 +470,11 @@ daybake_status daybake_scene_load(daybake_scene *sc, const char *path, daybake_e
   return s;
 }
 
+daybake_status daybake_scene_parse(daybake_scene *sc, const char *text, const char *label, daybake_error *err) {
+  daybake_scene_init(sc);
+  return parse_ini_string(sc, text ? text : "", label && *label ? label : "preset", NULL, err);
+}
+
 daybake_status daybake_scene_set(daybake_scene *sc, const char *assignment, daybake_error *err) {
   const char *eq = strchr(assignment, '=');
   const char *dot = strchr(assignment, '.');
@@ -448,8 +502,6 @@ daybake_status daybake_scene_set(daybake_scene *sc, const char *assignment, dayb
 static int color_is_grey(const double c[3]) { return c[0] == c[1] && c[1] == c[2]; }
 
 daybake_status daybake_scene_validate(const daybake_scene *sc, daybake_error *err) {
-  if (sc->sun.step > 0 && sc->sun.frames > 0)
-    return db_fail(err, DAYBAKE_E_INVALID, "sun.step and sun.frames are both set: use one (sun.step = 0 to use frames)");
   if (sc->sun.step <= 0 && sc->sun.frames <= 0)
     return db_fail(err, DAYBAKE_E_INVALID, "sun.step is 0 and sun.frames is 0: set one of them");
   if (sc->sun.mode == DAYBAKE_SUN_KEYFRAMES && !sc->sun.keyframes[0])

@@ -163,9 +163,9 @@ static daybake_status span_instants(const daybake_span *span, double start, doub
     /* A step that does not divide the span stops at the last step <= end; the 1e-9 keeps an end
      * that is hit exactly (up to rounding) in the list. */
     double k = floor((end - start) / step + 1e-9);
-    if (k + 1 > MAX_FRAMES)
-      return db_fail(err, DAYBAKE_E_INVALID, "span: step of %g minutes gives %.0f frames (at most %d)",
-                     span->step_minutes, k + 1, MAX_FRAMES);
+    if (!(k + 1 <= MAX_FRAMES))
+      return db_fail(err, DAYBAKE_E_INVALID, "span: step of %g minutes gives more than %d frames (the most a span may have)",
+                     span->step_minutes, MAX_FRAMES);
     n = (int)k + 1;
   } else if (span->frames > 0) {
     if (span->frames > MAX_FRAMES)
@@ -254,14 +254,13 @@ static daybake_status parse_keyframes(const char *text, const daybake_span *span
     if (!*seg) continue; /* allows a trailing ';' */
     char tstr[32], azs[64], els[64], extra[8];
     int got = sscanf(seg, "%31s %63s %63s %7s", tstr, azs, els, extra);
-    char *end1, *end2;
     double az = 0, el = 0, sod = -1;
-    if (got == 3) {
+    int bad = got != 3;
+    if (!bad) {
       sod = parse_clock(tstr);
-      az = strtod(azs, &end1);
-      el = strtod(els, &end2);
+      bad = db_parse_decimal(azs, &az) || db_parse_decimal(els, &el);
     }
-    if (got != 3 || sod < 0 || *end1 || *end2 || !isfinite(az) || !isfinite(el) || el < -90.0 || el > 90.0) {
+    if (bad || sod < 0 || el < -90.0 || el > 90.0) {
       s = db_fail(err, DAYBAKE_E_INVALID,
                   "keyframe %d '%s' is not 'HH:MM[:SS] AZIMUTH ELEVATION' (elevation -90 .. 90 degrees)", index, seg);
       break;

@@ -45,7 +45,12 @@ int sun_days_in_month(int64_t y, int m) {
   return m == 2 && is_leap(y) ? 29 : n[m - 1];
 }
 
+/* Instants the int64 calendar code and time_t take without overflow (about +-3 million years);
+ * converting a larger double to an integer type is undefined behaviour. */
+#define UTC_LIMIT_S 1e14
+
 double sun_decimal_year(double utc) {
+  if (!(fabs(utc) < UTC_LIMIT_S)) return 1970.0 + utc / (365.2425 * 86400.0);
   int64_t days = (int64_t)floor(utc / 86400.0), y;
   int m, d;
   sun_civil_from_days(days, &y, &m, &d);
@@ -230,6 +235,8 @@ daybake_status daybake_timezone_offset(const daybake_timezone *tz, double utc, i
   if (!tz) return db_fail(err, DAYBAKE_E_INVALID, "time zone: NULL");
   if (!isfinite(utc)) return db_fail(err, DAYBAKE_E_INVALID, "time zone '%s': instant %g is not finite", tz->name, utc);
   if (tz->fixed) { *offset_s = tz->offset_s; return DAYBAKE_OK; }
+  if (utc > UTC_LIMIT_S)
+    return db_fail(err, DAYBAKE_E_INVALID, "time zone '%s': instant %g s is beyond the calendar", tz->name, utc);
   int off[2];
   if (utc < TZ_RULES_START_UTC) {
     double probe[2] = {1736899200.0 /* 2025-01-15 */, 1752537600.0 /* 2025-07-15 */};
@@ -280,13 +287,14 @@ static void format_civil(int64_t secs, char *buf, int size, const char *suffix) 
 
 void daybake_format_utc(double utc, char *buf, int size) {
   if (!buf || size <= 0) return;
-  if (!isfinite(utc)) { snprintf(buf, (size_t)size, "invalid"); return; }
+  if (!(fabs(utc) < UTC_LIMIT_S)) { snprintf(buf, (size_t)size, "invalid"); return; }
   format_civil((int64_t)floor(utc + 0.5), buf, size, "Z");
 }
 
 daybake_status daybake_format_local(const daybake_timezone *tz, double utc, char *buf, int size,
                                     daybake_error *err) {
   if (!buf || size <= 0) return db_fail(err, DAYBAKE_E_INVALID, "format local: no buffer");
+  if (!(fabs(utc) < UTC_LIMIT_S)) return db_fail(err, DAYBAKE_E_INVALID, "format local: instant %g s is beyond the calendar", utc);
   int off = 0;
   int64_t whole = (int64_t)floor(utc + 0.5);
   daybake_status s = daybake_timezone_offset(tz, (double)whole, &off, err);

@@ -50,6 +50,13 @@ printf '{"frames": [ {"index": 1,, } ]}' >"$T/bad.json"
 "$BIN" verify "$T/bad.json" >"$T/out" 2>&1; rc=$?
 check "malformed manifest exits 2 (got $rc)" '[ $rc -eq 2 ]'
 check "message names the file and byte" 'grep -q "bad.json: malformed JSON at byte 25" "$T/out"'
+# an index far outside int: converting it was undefined behaviour (clang's UBSan)
+printf '{"frames": [ {"index": 1e300, "file": "a.exr"} ]}' >"$T/huge.json"
+"$BIN" verify "$T/huge.json" >"$T/out" 2>&1; rc=$?
+check "out-of-range index exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "frames\[0\].*index" "$T/out"'
+printf '{"frames": [], "frames": [ {"index": 0} ]}' >"$T/dup.json"
+"$BIN" verify "$T/dup.json" >"$T/out" 2>&1; rc=$?
+check "duplicate frames exits 2 (got $rc)" '[ $rc -eq 2 ] && grep -q "duplicate member name \"frames\"" "$T/out"'
 "$BIN" verify "$T/none.json" >/dev/null 2>&1; rc=$?
 check "missing manifest exits 2" '[ $rc -eq 2 ]'
 "$BIN" verify >/dev/null 2>&1; rc=$?

@@ -70,6 +70,28 @@ int main(void) {
   bad("\"\\udc00\"", 3);
   bad("{} {}", 3);
   bad("[1e999]", 1);
+  /* Duplicate member names: two "frames" lists would verify one and show another. */
+  bad("{\"frames\": [], \"x\": 1, \"frames\": [1]}", 0);
+  bad("[1, {\"a\": 1, \"a\": 1}]", 4);
+  db_json_free(ok("{\"a\": {\"a\": 1}, \"b\": [{\"a\": 1}, {\"a\": 2}]}"));
+
+  /* Doubles become ints only inside the range: (int)1e300 is undefined behaviour. */
+  db_json *n = ok("[7, -1, 2.5, 1e300, -1e300, 2147483647, 2147483648, \"7\"]");
+  if (n) {
+    int i = -5;
+    CHECK(db_json_int(&n->items[0], 0, 2147483647, &i) == 0 && i == 7);
+    CHECK(db_json_int(&n->items[1], 0, 2147483647, &i) != 0);
+    CHECK(db_json_int(&n->items[1], -1, 0, &i) == 0 && i == -1);
+    CHECK(db_json_int(&n->items[2], 0, 9, &i) != 0);
+    CHECK(db_json_int(&n->items[3], 0, 2147483647, &i) != 0);
+    CHECK(db_json_int(&n->items[4], -2147483647 - 1, 2147483647, &i) != 0);
+    CHECK(db_json_int(&n->items[5], 0, 2147483647, &i) == 0 && i == 2147483647);
+    CHECK(db_json_int(&n->items[6], 0, 2147483647, &i) != 0);
+    CHECK(db_json_int(&n->items[7], 0, 9, &i) != 0);
+    CHECK(db_json_int(NULL, 0, 9, &i) != 0 && i == 2147483647);
+  }
+  db_json_free(n);
+
   char deep[200];
   memset(deep, '[', 100);
   deep[100] = 0;

@@ -2,6 +2,7 @@
  * values fail with a message naming them; --set overrides; the JSON summary is well formed. */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
+#include <stdarg.h>
 
 #include "daybake/daybake.h"
 #include "test.h"
@@ -21,6 +22,86 @@ static void write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");
   fputs(text, f);
   fclose(f);
+}
+
+/* Parses text as a preset; 0 when accepted, else checks that the message holds each of the
+ * NULL-terminated strings given. */
+static int parse_msg(daybake_scene *sc, const char *text, ...) {
+  daybake_error err = {0};
+  daybake_status s = daybake_scene_parse(sc, text, "t.ini", &err);
+  if (s == DAYBAKE_OK) return 0;
+  va_list ap;
+  va_start(ap, text);
+  for (const char *want; (want = va_arg(ap, const char *));)
+    CHECK_MSG(strstr(err.message, want) != NULL, "'%s': message '%s' lacks '%s'", text, err.message, want);
+  va_end(ap);
+  return -1;
+}
+
+/* The preset syntax rules the README states: comments, number syntax, duplicates, line length. */
+static void parser_rules(void) {
+  daybake_scene sc;
+  char text[1024];
+
+  /* A line longer than inih's buffer is refused, naming the file and line: inih would parse the
+   * tail of a long comment as a live line of its own. */
+  char pad[400];
+  memset(pad, 'x', 300);
+  pad[300] = 0;
+  snprintf(text, sizeof text, "[sun]\n; %s step = 120\n", pad);
+  CHECK(parse_msg(&sc, text, "t.ini:2:", "inih", NULL) != 0);
+  CHECK(sc.sun.step == 30);
+  snprintf(text, sizeof text, "[terrain]\nheightmap = %s.png\n", pad);
+  CHECK(parse_msg(&sc, text, "t.ini:2:", "characters", NULL) != 0);
+  /* Just under the limit is fine (197 characters plus CRLF, the header's "3 more" rule). */
+  memset(pad, ' ', 200);
+  memcpy(pad, "step = 45", 9);
+  pad[197] = 0;
+  snprintf(text, sizeof text, "[sun]\r\n%s\r\n", pad);
+  CHECK(parse_msg(&sc, text, NULL) == 0 && sc.sun.step == 45);
+  pad[197] = ' ';
+  pad[198] = 0;
+  snprintf(text, sizeof text, "[sun]\r\n%s\r\n", pad);
+  CHECK(parse_msg(&sc, text, "t.ini:2:", NULL) != 0);
+
+  /* Inline comments: '#' or ';' after whitespace, or at the start of a value. */
+  CHECK(parse_msg(&sc, "[sun]\nstep = 15 # every quarter hour\nlatitude = 46 ; Alps\n", NULL) == 0);
+  CHECK(sc.sun.step == 15 && sc.sun.latitude == 46);
+  CHECK(parse_msg(&sc, "[output]\nimages = f#%04d.png\n", NULL) == 0 && !strcmp(sc.output.images, "f#%04d.png"));
+  CHECK(parse_msg(&sc, "[terrain]\nheightmap = # none\n", NULL) == 0 && sc.terrain.heightmap[0] == 0);
+  CHECK(parse_msg(&sc, "[sun]\nmode = keyframes\nkeyframes = 06:00 90 0; 12:00 180 60 # noon\n  18:00 270 0 ; dusk\n", NULL) == 0);
+  CHECK_MSG(!strcmp(sc.sun.keyframes, "06:00 90 0; 12:00 180 60; 18:00 270 0"), "%s", sc.sun.keyframes);
+
+  /* Numbers are decimal only: strtod alone would take hex, inf and nan. */
+  CHECK(parse_msg(&sc, "[terrain]\nsize = 0x10\n", "t.ini:2:", "terrain.size", "0x10", NULL) != 0);
+  CHECK(parse_msg(&sc, "[terrain]\ncell_size = 0x1p4\n", "terrain.cell_size", NULL) != 0);
+  CHECK(parse_msg(&sc, "[terrain]\nheight_scale = inf\n", "terrain.height_scale", NULL) != 0);
+  CHECK(parse_msg(&sc, "[terrain]\nseed = 1e5\n", "terrain.seed", NULL) != 0);
+  CHECK(parse_msg(&sc, "[terrain]\nsize = 64.0\n", "terrain.size", NULL) != 0);
+  CHECK(parse_msg(&sc, "[light]\nsun_color = 0x1,1,1\n", "light.sun_color", NULL) != 0);
+  CHECK(parse_msg(&sc, "[light]\nsun_color = 1, 0.5 ,2e-1\n", NULL) == 0 && sc.light.sun_color[2] == 0.2);
+  CHECK(parse_msg(&sc, "[terrain]\nsize = +64\ncell_size = .5\nheight_scale = -2.5E3\n", NULL) == 0);
+  CHECK(sc.terrain.size == 64 && sc.terrain.cell_size == 0.5 && sc.terrain.height_scale == -2500);
+  daybake_error err = {0};
+  daybake_scene_init(&sc);
+  CHECK(daybake_scene_set(&sc, "terrain.size=0x10", &err) == DAYBAKE_E_INVALID);
+
+  /* A key set twice in one file is refused with both lines; --set still overrides a preset. */
+  CHECK(parse_msg(&sc, "[sun]\nstep = 10\n\n[light]\nambient = 0.1\n[sun]\nstep = 20\n",
+                  "t.ini:7:", "sun.step", "line 2", NULL) != 0);
+  /* An indented line continues only sun.keyframes; under another key it was silently last-wins. */
+  CHECK(parse_msg(&sc, "[sun]\nstep = 10\n  20\n", "t.ini:3:", "sun.step", "indent", NULL) != 0);
+  CHECK(parse_msg(&sc, "[sun]\n  step = 10\n", NULL) == 0 && sc.sun.step == 10);
+
+  /* Error order: a malformed line before a bad value is the one reported. */
+  CHECK(parse_msg(&sc, "[sun]\nno equals sign\nstep = abc\n", "t.ini:2:", "malformed", NULL) != 0);
+  CHECK(parse_msg(&sc, "[sun]\nstep = abc\nno equals sign\n", "t.ini:2:", "sun.step", NULL) != 0);
+  CHECK(parse_msg(&sc, "[sun]\nstep = 1\n[ligth]\n", "t.ini:3:", "[ligth]", NULL) != 0);
+
+  /* sun.frames overrides the default sun.step, as the key table says. */
+  CHECK(parse_msg(&sc, "[sun]\nframes = 12\n", NULL) == 0);
+  CHECK_OK(daybake_scene_validate(&sc, &err), &err);
+  CHECK(sc.sun.frames == 12);
 }
 
 int main(void) {
@@ -138,12 +219,14 @@ int main(void) {
   CHECK(daybake_scene_set(&sc, "output.fps=0", &err) == DAYBAKE_E_INVALID);
 
   /* Cross-key validation. */
-  CHECK_OK(daybake_scene_set(&sc, "sun.frames=10", &err), &err);
+  CHECK_OK(daybake_scene_set(&sc, "sun.step=0", &err), &err);
   CHECK(daybake_scene_validate(&sc, &err) == DAYBAKE_E_INVALID);
   CHECK(strstr(err.message, "sun.step") && strstr(err.message, "sun.frames"));
-  CHECK_OK(daybake_scene_set(&sc, "sun.step=0", &err), &err);
+  CHECK_OK(daybake_scene_set(&sc, "sun.frames=10", &err), &err);
   CHECK_OK(daybake_scene_validate(&sc, &err), &err);
   CHECK_OK(daybake_scene_set(&sc, "output.images=frames/f_%04d.jpg", &err), &err);
   CHECK(daybake_scene_validate(&sc, &err) == DAYBAKE_E_INVALID && strstr(err.message, "output.images"));
+
+  parser_rules();
   return test_done();
 }

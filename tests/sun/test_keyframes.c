@@ -75,6 +75,9 @@ static void errors(void) {
   CHECK(daybake_sun_frames_keyframes("06:00 90 0; 25:00 180 60", &sp, &f, &n, &err) == DAYBAKE_E_INVALID);
   CHECK(strstr(err.message, "25:00 180 60") != NULL);
   CHECK(daybake_sun_frames_keyframes("06:00 90 95", &sp, &f, &n, &err) == DAYBAKE_E_INVALID);
+  /* decimal only, as everywhere in a preset */
+  CHECK(daybake_sun_frames_keyframes("06:00 0x5a 0; 12:00 180 60", &sp, &f, &n, &err) == DAYBAKE_E_INVALID);
+  CHECK(daybake_sun_frames_keyframes("06:00 90 0; 12:00 180 nan", &sp, &f, &n, &err) == DAYBAKE_E_INVALID);
   CHECK(daybake_sun_frames_keyframes("12:00 90 10; 11:00 180 20", &sp, &f, &n, &err) == DAYBAKE_E_INVALID);
   CHECK(strstr(err.message, "not later") != NULL);
   CHECK(daybake_sun_frames_keyframes("06:00 90 0; 12:00 270 0", &sp, &f, &n, &err) == DAYBAKE_E_INVALID);

@@ -56,6 +56,19 @@ static void parsing(void) {
   CHECK(!strcmp(buf, "2003-10-17T19:30:30Z"));
   daybake_format_utc(-125e9, buf, sizeof buf);
   CHECK(buf[0] == '-'); /* year about -1991 */
+  /* Instants beyond the int64 calendar are refused, not converted (undefined behaviour). */
+  daybake_format_utc(1e300, buf, sizeof buf);
+  CHECK(!strcmp(buf, "invalid"));
+  daybake_format_utc(-1e300, buf, sizeof buf);
+  CHECK(!strcmp(buf, "invalid"));
+  {
+    daybake_timezone paris;
+    CHECK_OK(daybake_timezone_parse("Europe/Paris", &paris, &err), &err);
+    int off;
+    CHECK(daybake_timezone_offset(&paris, 1e300, &off, &err) == DAYBAKE_E_INVALID);
+    CHECK(daybake_format_local(&paris, 1e300, buf, sizeof buf, &err) == DAYBAKE_E_INVALID);
+    CHECK(daybake_format_local(&paris, -1e300, buf, sizeof buf, &err) == DAYBAKE_E_INVALID);
+  }
   double t;
   CHECK_OK(daybake_utc_parse("-2000-06-21T12:00:00Z", &t, &err), &err);
   daybake_format_utc(t, buf, sizeof buf);
