@@ -13,6 +13,8 @@ endif()
 
 option(DAYBAKE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DAYBAKE_WERROR "Treat warnings as errors" OFF)
+option(DAYBAKE_UBSAN "Build with clang's UndefinedBehaviorSanitizer, float-cast-overflow included (clang only)" OFF)
+option(DAYBAKE_FUZZ "Build the libFuzzer targets of tests/fuzz, everything under ASan + UBSan (clang only)" OFF)
 
 # No -ffast-math anywhere: the precision policy (README, "Limits and edge cases") relies on IEEE
 # semantics for NaN holes, infinities and the exact reference tracer.
@@ -23,6 +25,20 @@ endif()
 if(DAYBAKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+# gcc's -fsanitize=undefined has no float-cast-overflow (a double outside an int's range converted
+# to it), which parsers of untrusted numbers must not do; clang checks it.
+if((DAYBAKE_UBSAN OR DAYBAKE_FUZZ) AND NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "DAYBAKE_UBSAN and DAYBAKE_FUZZ need clang: CC=clang CXX=clang++")
+endif()
+if(DAYBAKE_UBSAN)
+  add_compile_options(-fsanitize=undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=undefined,float-cast-overflow)
+endif()
+if(DAYBAKE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -98,3 +114,6 @@ install(DIRECTORY include/daybake DESTINATION include)
 
 enable_testing()
 add_subdirectory(tests)
+if(DAYBAKE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

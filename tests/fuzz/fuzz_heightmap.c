@@ -1,0 +1,36 @@
+/* libFuzzer target: the heightmap loader (OpenImageIO through src/terrain). The loader reads
+ * files only, so each input is written to a private temporary file whose extension follows the
+ * input's magic bytes (PNG, TIFF, EXR; PNG otherwise), as a user's file would be named. */
+#define _DEFAULT_SOURCE 1 /* mkstemps */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "daybake/daybake.h"
+
+static const char *suffix_for(const uint8_t *d, size_t n) {
+  if (n >= 4 && (!memcmp(d, "II*\0", 4) || !memcmp(d, "MM\0*", 4))) return ".tif";
+  if (n >= 4 && !memcmp(d, "\x76\x2f\x31\x01", 4)) return ".exr";
+  return ".png";
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  const char *suffix = suffix_for(data, size);
+  char path[64];
+  const char *tmp = getenv("TMPDIR");
+  snprintf(path, sizeof path, "%.40s/daybake-fuzz-XXXXXX%s", tmp && *tmp && strlen(tmp) < 40 ? tmp : "/tmp", suffix);
+  int fd = mkstemps(path, (int)strlen(suffix));
+  if (fd < 0) abort();
+  if (write(fd, data, size) != (ssize_t)size) abort();
+  close(fd);
+  daybake_terrain_options opt;
+  daybake_terrain_options_default(&opt);
+  opt.cell_size = 30.0;
+  daybake_heightmap hm;
+  daybake_error err = {0};
+  if (daybake_heightmap_load(path, &opt, &hm, &err) == DAYBAKE_OK) daybake_heightmap_free(&hm);
+  unlink(path);
+  return 0;
+}
