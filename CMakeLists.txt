@@ -18,6 +18,8 @@ option(DAYBAKE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 # A project that includes daybake with add_subdirectory gets the library, not our tests.
 option(DAYBAKE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(DAYBAKE_WERROR "Treat warnings as errors" OFF)
+option(DAYBAKE_UBSAN "Build with clang's UndefinedBehaviorSanitizer, float-cast-overflow included (clang only)" OFF)
+option(DAYBAKE_FUZZ "Build the libFuzzer targets of tests/fuzz, everything under ASan + UBSan (clang only)" OFF)
 
 # No -ffast-math anywhere: the precision policy (README, "Limits and edge cases") relies on IEEE
 # semantics for NaN holes, infinities and the exact reference tracer.
@@ -28,6 +30,20 @@ endif()
 if(DAYBAKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+# gcc's -fsanitize=undefined has no float-cast-overflow (a double outside an int's range converted
+# to it), which parsers of untrusted numbers must not do; clang checks it.
+if((DAYBAKE_UBSAN OR DAYBAKE_FUZZ) AND NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "DAYBAKE_UBSAN and DAYBAKE_FUZZ need clang: CC=clang CXX=clang++")
+endif()
+if(DAYBAKE_UBSAN)
+  add_compile_options(-fsanitize=undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=undefined,float-cast-overflow)
+endif()
+if(DAYBAKE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -124,7 +140,12 @@ foreach(_p ${_daybake_packages})
 endforeach()
 set_target_properties(daybake PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LINK_DEPENDS "${PROJECT_SOURCE_DIR}/cmake/daybake.map")
-target_link_options(daybake PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/daybake.map" "LINKER:--no-undefined")
+target_link_options(daybake PRIVATE "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/daybake.map")
+# Every symbol resolved at link time, except in clang's sanitizer builds, whose runtime only the
+# executables carry.
+if(NOT (CMAKE_C_COMPILER_ID STREQUAL "Clang" AND (DAYBAKE_SANITIZE OR DAYBAKE_UBSAN OR DAYBAKE_FUZZ)))
+  target_link_options(daybake PRIVATE "LINKER:--no-undefined")
+endif()
 set_target_properties(daybake_static PROPERTIES OUTPUT_NAME daybake)
 add_library(daybake::daybake ALIAS daybake)
 add_library(daybake::daybake_static ALIAS daybake_static)
@@ -163,4 +184,7 @@ install(FILES "${PROJECT_BINARY_DIR}/daybake.pc" DESTINATION ${CMAKE_INSTALL_LIB
 if(DAYBAKE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(DAYBAKE_FUZZ)
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()
