@@ -21,6 +21,13 @@ target_compile_definitions(daybake_testutil INTERFACE
   DAYBAKE_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/test-tmp")
 
+# The install test links an outside program against the built library, which a sanitizer build's
+# library cannot serve without that sanitizer's runtime in the program: it skips there.
+set(_sanitized 0)
+if(DAYBAKE_SANITIZE OR DAYBAKE_UBSAN OR DAYBAKE_FUZZ)
+  set(_sanitized 1)
+endif()
+
 list(LENGTH _stage_libs _n)
 math(EXPR _last "${_n} - 1")
 foreach(_i RANGE 0 ${_last} 2)
@@ -44,6 +51,6 @@ foreach(_i RANGE 0 ${_last} 2)
     add_test(NAME ${_stage}/${_name} COMMAND bash ${_s})
     set_tests_properties(${_stage}/${_name} PROPERTIES SKIP_RETURN_CODE 77 LABELS "e2e;${_stage}"
       TIMEOUT 300
-      ENVIRONMENT "DAYBAKE_BIN=$<TARGET_FILE:daybake_cli>;DAYBAKE_SHARED_DATA=${DAYBAKE_SHARED_DATA};DAYBAKE_SOURCE_DIR=${PROJECT_SOURCE_DIR};DAYBAKE_TEST_TMP=${PROJECT_BINARY_DIR}/test-tmp;DAYBAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
+      ENVIRONMENT "DAYBAKE_BIN=$<TARGET_FILE:daybake_cli>;DAYBAKE_SHARED_DATA=${DAYBAKE_SHARED_DATA};DAYBAKE_SOURCE_DIR=${PROJECT_SOURCE_DIR};DAYBAKE_TEST_TMP=${PROJECT_BINARY_DIR}/test-tmp;DAYBAKE_BUILD_DIR=${PROJECT_BINARY_DIR};DAYBAKE_SANITIZED=${_sanitized}")
   endforeach()
 endforeach()

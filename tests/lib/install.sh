@@ -7,6 +7,7 @@
 set -euo pipefail
 source "$(dirname "$0")/../cli/common.sh"
 : "${DAYBAKE_BUILD_DIR:?set by ctest}"
+[ "${DAYBAKE_SANITIZED:-0}" = 0 ] || skip "a sanitizer build: its library needs the sanitizer's runtime in every program that links it (the plain build runs this test)"
 t=$(scratch lib_install)
 cmake --install "$DAYBAKE_BUILD_DIR" --prefix "$t/first" >/dev/null
 mv "$t/first" "$t/moved"
