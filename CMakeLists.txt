@@ -27,6 +27,7 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C CXX)
+find_package(Threads REQUIRED)
 # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 (absent without libopencv-dev)
 # among its include paths, which CMake rejects; its pkg-config file is correct.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -45,7 +46,7 @@ function(daybake_stage name)
        "${CMAKE_SOURCE_DIR}/src/${name}/*.c" "${CMAKE_SOURCE_DIR}/src/${name}/*.cpp")
   add_library(daybake_${name} STATIC ${_src})
   target_include_directories(daybake_${name} PUBLIC "${CMAKE_SOURCE_DIR}/include" "${CMAKE_SOURCE_DIR}/src")
-  target_link_libraries(daybake_${name} PUBLIC ${ARG_DEPS} OpenMP::OpenMP_C m)
+  target_link_libraries(daybake_${name} PUBLIC ${ARG_DEPS} OpenMP::OpenMP_C Threads::Threads m)
   target_compile_definitions(daybake_${name} PRIVATE
     DAYBAKE_VERSION_STRING="${PROJECT_VERSION}"
     DAYBAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -55,6 +55,12 @@ daybake_status daybake_sink_finish(daybake_sink *sink, daybake_error *err);
 void daybake_sink_abort(daybake_sink *sink);
 void daybake_sink_free(daybake_sink *sink);
 const char *daybake_sink_name(const daybake_sink *sink);
+/* The ops' concurrent flag: 1 when frames may be sent from several threads at once. */
+int daybake_sink_concurrent(const daybake_sink *sink);
+/* Seconds the sink has spent converting colour (0 when it does not say). */
+double daybake_sink_color_seconds(const daybake_sink *sink);
+/* What the last abort could not keep, or "". */
+const char *daybake_sink_abort_note(const daybake_sink *sink);
 
 /* Generic constructor for sink implementations (src/encode/sink.c). */
 typedef struct daybake_sink_ops {
@@ -64,6 +70,15 @@ typedef struct daybake_sink_ops {
   daybake_status (*finish)(void *self, daybake_error *err);
   void (*abort)(void *self);
   void (*destroy)(void *self);
+  /* 1: add_frame may run for different frames on several threads at once, in any order (each
+   * call uses only its own buffers), as a bake does for per-frame files; 0: one frame at a time,
+   * in order. */
+  int concurrent;
+  /* Optional: seconds spent in colour conversion so far (the bake's per-stage timings). */
+  double (*color_seconds)(void *self);
+  /* Optional: after abort, what it could not keep ("" when all went well), e.g. a video that could
+   * not be finalised on a full disk; the bake adds it to its failure message. */
+  const char *(*abort_note)(void *self);
 } daybake_sink_ops;
 daybake_sink *daybake_sink_new(const daybake_sink_ops *ops, void *self, daybake_error *err);
 
@@ -133,8 +148,9 @@ typedef struct daybake_manifest daybake_manifest;
 
 /* Starts a manifest at `path`. `scene_json` is a complete JSON object describing the scene (it is
  * embedded as is under "scene"); `extra_json` NULL or an object whose members are merged at the top
- * level (e.g. "models", "atlas"). The file is rewritten atomically after every frame, so a bake
- * that fails halfway leaves a valid manifest of the frames already written ("complete": false). */
+ * level (e.g. "models", "atlas"). The file is first written with the first frame (so a file already
+ * at `path` stays until then) and rewritten atomically after every frame, so a bake that fails
+ * halfway leaves a valid manifest of the frames already written ("complete": false). */
 daybake_status daybake_manifest_open(const char *path, const char *scene_json,
                                      daybake_manifest **out, daybake_error *err);
 /* Adds a top-level member (value is raw JSON) written with the next rewrite. */
@@ -142,6 +158,8 @@ daybake_status daybake_manifest_set(daybake_manifest *m, const char *key, const 
                                     daybake_error *err);
 daybake_status daybake_manifest_add_frame(daybake_manifest *m, const daybake_frame_info *info,
                                           const daybake_frame_record *record, daybake_error *err);
+/* Frees m without writing (a bake that wrote no frame). */
+void daybake_manifest_discard(daybake_manifest *m);
 /* Final rewrite with "complete": complete. Frees m. */
 daybake_status daybake_manifest_close(daybake_manifest *m, int complete, daybake_error *err);
 

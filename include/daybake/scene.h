@@ -73,6 +73,7 @@ typedef struct daybake_scene {
     int image_bits;                   /* 0 = format default */
     char image_colorspace[64];
     char video[DAYBAKE_PATH_MAX];     /* relative to dir; "" = none */
+    int video_size;                   /* longest side of the video in pixels; 0 = map size */
     char video_codec[16];
     double fps;
     int crf;                          /* -1 = encoder default */
@@ -117,7 +118,11 @@ typedef struct daybake_bake_progress {
 
 typedef struct daybake_bake_options {
   int first_frame, last_frame;        /* inclusive range of frame indices; -1, -1 = all */
-  int threads;                        /* 0 = OpenMP default */
+  int threads;                        /* 0 = OpenMP default (omp_get_max_threads()). Frames are
+                                         traced this many at a time, one thread each (a frame
+                                         gets the share of threads left when there are fewer
+                                         frames); the outputs run beside them on their own
+                                         threads. The bytes written do not depend on it. */
   const char *out_dir;                /* NULL = scene->output.dir */
   volatile int *cancel;               /* raised by the caller (e.g. on SIGINT): stop after the
                                          frame in progress, finalise what is written */
@@ -128,10 +133,38 @@ typedef struct daybake_bake_options {
 
 void daybake_bake_options_default(daybake_bake_options *opt);
 
+/* Where a bake's time went (`daybake bench --bake`). The stages run at the same time (several
+ * frames are traced at once while the outputs of earlier frames are written), so each stage's
+ * figure is the time it spent working, summed over the threads that ran it, and the stages add up
+ * to more than wall_s. */
+#define DAYBAKE_BAKE_MAX_OUTPUTS 8
+typedef struct daybake_bake_stage_output {
+  char name[32];                      /* the sink: images, video, ktx2, exr_layers, atlas */
+  double seconds;                     /* its frames and its finish, colour conversion included */
+  double color_s;                     /* of which colour conversion */
+} daybake_bake_stage_output;
+
+typedef struct daybake_bake_stats {
+  double wall_s;                      /* the whole call */
+  double load_s;                      /* sun path, terrain, tracer set-up, sky view, opening outputs */
+  double trace_s;                     /* the tracer */
+  double compose_s;                   /* slope term and lightmap composition */
+  double color_s;                     /* colour conversion, all outputs together */
+  double manifest_s;                  /* manifest rewrites */
+  double pipeline_s;                  /* from the first frame started to the last output finished */
+  int outputs;
+  daybake_bake_stage_output output[DAYBAKE_BAKE_MAX_OUTPUTS];
+  int threads;                        /* the bake's thread count */
+  int workers;                        /* frames traced at once */
+  int trace_threads;                  /* threads each of those frames is traced with */
+  int in_flight;                      /* frames held in memory at once, at most */
+} daybake_bake_stats;
+
 typedef struct daybake_bake_result {
   int frames_total;                   /* frames in the whole day */
   int frames_written;                 /* frames baked by this run */
   char manifest[DAYBAKE_PATH_MAX * 2 + 32];
+  daybake_bake_stats stats;           /* filled on success and on failure */
 } daybake_bake_result;
 
 daybake_status daybake_bake(const daybake_scene *scene, const daybake_bake_options *opt,

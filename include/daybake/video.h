@@ -22,6 +22,9 @@ typedef struct daybake_video_options {
                                 transfer tag: rec709_video bt709, srgb_texture iec61966-2-1,
                                 lin_rec709 linear, others unspecified */
   int overlay;               /* 1: burn in local time and sun elevation (the video's own copy only) */
+  int max_size;              /* > 0: frames whose longer side exceeds it are scaled down (area filter)
+                                to that longest side, the other in proportion, rounded to what the
+                                pixel format needs; 0: encoded at the frame size */
 } daybake_video_options;
 
 /* Checks the options, the encoder and the colour processor; creates no file. The file is written as

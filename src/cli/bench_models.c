@@ -66,7 +66,7 @@ static daybake_status render(const daybake_scene *sc, const daybake_heightmap *h
       light.sun_rgb[k] = sc->light.sun_color[k] * tr[k];
       light.shadow_rgb[k] = sc->light.shadow_color[k];
     }
-    lightmap_compose(&light, out->vis, slope, mc->svf ? svf : NULL, hm->holes ? hm->h : NULL, n, out->lm);
+    lightmap_compose(&light, out->vis, slope, mc->svf ? svf : NULL, hm->holes ? hm->h : NULL, n, 0, out->lm);
   }
   out->seconds = seconds() - t0;
   free(slope);

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/resource.h>
 
+#include "cli/bench_bake.h"
 #include "cli/bench_models.h"
 #include "cli/bench_report.h"
 #include "cli/commands.h"
@@ -31,6 +32,7 @@ static void bench_usage(FILE *f) {
         "                      [--horizon-tolerances LIST] [--json FILE] [--plot FILE.svg|.png] [--threads N]\n"
         "                      [--ref-rows N]\n"
         "       daybake bench --models [...]   (effect of each optional model, see --models --help)\n"
+        "       daybake bench --bake [PRESET] [...]   (the whole bake by stage, see --bake --help)\n"
         "Times each tracer method per frame (median of --repeat runs) and compares it with the exact\n"
         "reference measured in the same run: % of sun-facing samples (N.L > 0.05) whose shadow differs,\n"
         "MAE of the lightmap 0.2 + 0.8 * vis * max(0, N.L), MAE of soft visibility (--soft), working\n"
@@ -175,6 +177,7 @@ int cmd_bench(int argc, char **argv) {
   for (int i = 0; i < DAYBAKE_METHOD_COUNT; i++) methods[i] = (daybake_method)i;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--models") == 0) return bench_models(argc, argv);
+    if (strcmp(argv[i], "--bake") == 0) return bench_bake(argc, argv);
   }
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];

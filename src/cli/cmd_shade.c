@@ -163,7 +163,7 @@ int cmd_shade(int argc, char **argv) {
     }
     if (!slope_layer) {
       lightmap_light light = {ambient, {1, 1, 1}, {1, 1, 1}, 1};
-      lightmap_compose(&light, vis, img, NULL, hm.holes ? hm.h : NULL, n, img);
+      lightmap_compose(&light, vis, img, NULL, hm.holes ? hm.h : NULL, n, 0, img);
     }
   }
 

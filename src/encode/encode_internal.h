@@ -15,6 +15,7 @@ typedef struct db_sink_color {
   char space[128];       /* the output colour space's name, for metadata */
   float *scratch;        /* converted copy of the current frame */
   size_t scratch_count;
+  double seconds;        /* spent converting, by the calls that use the scratch or convert in place */
 } db_sink_color;
 
 daybake_status db_sink_color_open(db_sink_color *c, const daybake_color_config *cfg, const char *space,
@@ -22,6 +23,13 @@ daybake_status db_sink_color_open(db_sink_color *c, const daybake_color_config *
 /* The frame's pixels in the output space: frame->pixels itself without a processor, else a
  * converted copy owned by c (valid until the next call). */
 const float *db_sink_color_apply(db_sink_color *c, const daybake_frame *frame, daybake_error *err);
+/* The frame's pixels in the output space, for sinks that convert several frames at once: frame->pixels
+ * without a processor, else a converted copy in *owned (free it); c is not modified. Adds the time
+ * spent to *seconds. */
+const float *db_sink_color_apply_copy(const db_sink_color *c, const daybake_frame *frame, float **owned,
+                                      double *seconds, daybake_error *err);
+/* Monotonic seconds, for the sinks' colour timings. */
+double db_sink_clock(void);
 /* Converts `count` pixels of `channels` in place (no-op without a processor). */
 daybake_status db_sink_color_apply_inplace(db_sink_color *c, float *pixels, size_t count, int channels,
                                            daybake_error *err);

@@ -1,6 +1,9 @@
 /* The bake manifest: scene, version, per-frame times, sun angles, files and checksums as JSON,
  * rewritten atomically after every frame so an interrupted bake leaves a valid, honest file. */
+#define _POSIX_C_SOURCE 200809L /* access */
+#include <errno.h>
 #include <math.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -93,7 +96,18 @@ daybake_status daybake_manifest_open(const char *path, const char *scene_json, d
     manifest_free(m);
     return DAYBAKE_E_NOMEM;
   }
-  if ((s = db_mkdir_parents(path, err)) != DAYBAKE_OK || (s = manifest_write(m, 0, err)) != DAYBAKE_OK) {
+  /* Nothing is written yet: a bake that fails before its first frame leaves the folder's previous
+   * manifest as it was. The folder is checked now, so that is found before any output. */
+  if ((s = db_mkdir_parents(path, err)) != DAYBAKE_OK) {
+    manifest_free(m);
+    return s;
+  }
+  char folder[4096];
+  const char *slash = strrchr(path, '/');
+  snprintf(folder, sizeof folder, "%.*s", slash ? (int)(slash - path) : 1, slash ? path : ".");
+  if (slash == path) snprintf(folder, sizeof folder, "/");
+  if (access(folder, W_OK) != 0) {
+    s = db_fail(err, DAYBAKE_E_IO, "%s: cannot write in %s: %s", path, folder, strerror(errno));
     manifest_free(m);
     return s;
   }
@@ -173,6 +187,8 @@ daybake_status daybake_manifest_add_frame(daybake_manifest *m, const daybake_fra
   m->nframes++;
   return manifest_write(m, 0, err);
 }
+
+void daybake_manifest_discard(daybake_manifest *m) { manifest_free(m); }
 
 daybake_status daybake_manifest_close(daybake_manifest *m, int complete, daybake_error *err) {
   if (!m) return DAYBAKE_OK;

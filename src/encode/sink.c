@@ -45,3 +45,14 @@ void daybake_sink_free(daybake_sink *sink) {
 }
 
 const char *daybake_sink_name(const daybake_sink *sink) { return sink->ops->name; }
+
+int daybake_sink_concurrent(const daybake_sink *sink) { return sink->ops->concurrent; }
+
+double daybake_sink_color_seconds(const daybake_sink *sink) {
+  return sink->ops->color_seconds ? sink->ops->color_seconds(sink->self) : 0.0;
+}
+
+const char *daybake_sink_abort_note(const daybake_sink *sink) {
+  const char *n = sink->ops->abort_note ? sink->ops->abort_note(sink->self) : NULL;
+  return n ? n : "";
+}

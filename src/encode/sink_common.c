@@ -1,5 +1,7 @@
 /* Shared sink plumbing: frame validation, colour conversion of a frame copy, image metadata. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
+#include <time.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,8 +26,34 @@ daybake_status db_sink_color_open(db_sink_color *c, const daybake_color_config *
   return DAYBAKE_OK;
 }
 
+double db_sink_clock(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+const float *db_sink_color_apply_copy(const db_sink_color *c, const daybake_frame *frame, float **owned,
+                                      double *seconds, daybake_error *err) {
+  *owned = NULL;
+  if (!c->proc) return frame->pixels;
+  double t0 = db_sink_clock();
+  size_t count = (size_t)frame->width * (size_t)frame->height;
+  size_t n = count * (size_t)frame->channels;
+  float *p = db_alloc(n, sizeof *p, err);
+  if (!p) return NULL;
+  memcpy(p, frame->pixels, n * sizeof *p);
+  if (daybake_color_processor_apply(c->proc, p, count, frame->channels, err) != DAYBAKE_OK) {
+    free(p);
+    return NULL;
+  }
+  *owned = p;
+  *seconds += db_sink_clock() - t0;
+  return p;
+}
+
 const float *db_sink_color_apply(db_sink_color *c, const daybake_frame *frame, daybake_error *err) {
   if (!c->proc) return frame->pixels;
+  double t0 = db_sink_clock();
   size_t count = (size_t)frame->width * (size_t)frame->height;
   size_t n = count * (size_t)frame->channels;
   if (n > c->scratch_count) {
@@ -37,13 +65,17 @@ const float *db_sink_color_apply(db_sink_color *c, const daybake_frame *frame, d
   }
   memcpy(c->scratch, frame->pixels, n * sizeof *c->scratch);
   if (daybake_color_processor_apply(c->proc, c->scratch, count, frame->channels, err) != DAYBAKE_OK) return NULL;
+  c->seconds += db_sink_clock() - t0;
   return c->scratch;
 }
 
 daybake_status db_sink_color_apply_inplace(db_sink_color *c, float *pixels, size_t count, int channels,
                                            daybake_error *err) {
   if (!c->proc) return DAYBAKE_OK;
-  return daybake_color_processor_apply(c->proc, pixels, count, channels, err);
+  double t0 = db_sink_clock();
+  daybake_status s = daybake_color_processor_apply(c->proc, pixels, count, channels, err);
+  c->seconds += db_sink_clock() - t0;
+  return s;
 }
 
 void db_sink_color_close(db_sink_color *c) {

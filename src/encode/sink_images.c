@@ -1,6 +1,9 @@
 /* Image-sequence sink: one EXR, PNG or TIFF file per frame (OpenImageIO), written under a temp
- * name and renamed, so a frame file on disk is always complete. */
+ * name and renamed, so a frame file on disk is always complete. Each frame uses its own buffers,
+ * so a bake writes the files of several frames at once (OIIO outputs are independent objects and
+ * OCIO's CPU processors are thread-safe). */
 #include <ctype.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,9 +20,9 @@ typedef struct sink_images {
   char pattern[512];
   image_format format;
   db_pixel_type type;
-  db_sink_color color;
-  void *stored;          /* the current frame in its stored type */
-  size_t stored_bytes;
+  db_sink_color color;   /* only its processor is used while frames are written */
+  pthread_mutex_t lock;  /* guards color_seconds */
+  double color_seconds;
 } sink_images;
 
 /* Accepts exactly one integer conversion (%d or %i with optional flags "-+ 0#" and a width);
@@ -69,46 +72,55 @@ static daybake_status sink_images_add_frame(void *self, const daybake_frame *fra
   else snprintf(path, sizeof path, "%s", rel);
   if ((st = db_mkdir_parents(path, err)) != DAYBAKE_OK) return st;
 
-  const float *px = db_sink_color_apply(&s->color, frame, err);
+  float *converted;
+  double color_s = 0;
+  const float *px = db_sink_color_apply_copy(&s->color, frame, &converted, &color_s, err);
   if (!px) return err ? err->status : DAYBAKE_E_INTERNAL;
+  pthread_mutex_lock(&s->lock);
+  s->color_seconds += color_s;
+  pthread_mutex_unlock(&s->lock);
   size_t count = (size_t)frame->width * (size_t)frame->height * (size_t)frame->channels;
   size_t elem = db_pixel_type_size(s->type);
-  if (count * elem > s->stored_bytes) {
-    void *p = db_alloc(count, elem, err);
-    if (!p) return DAYBAKE_E_NOMEM;
-    free(s->stored);
-    s->stored = p;
-    s->stored_bytes = count * elem;
-  }
+  void *stored = db_alloc(count, elem, err);
+  if (!stored) { free(converted); return DAYBAKE_E_NOMEM; }
   switch (s->type) {
-  case DB_PIXEL_U8: db_quantize_u8(px, count, s->stored); break;
-  case DB_PIXEL_U16: db_quantize_u16(px, count, s->stored); break;
-  case DB_PIXEL_HALF: db_quantize_half(px, count, s->stored); break;
-  case DB_PIXEL_FLOAT: memcpy(s->stored, px, count * sizeof(float)); break;
+  case DB_PIXEL_U8: db_quantize_u8(px, count, stored); break;
+  case DB_PIXEL_U16: db_quantize_u16(px, count, stored); break;
+  case DB_PIXEL_HALF: db_quantize_half(px, count, stored); break;
+  case DB_PIXEL_FLOAT: memcpy(stored, px, count * sizeof(float)); break;
   }
+  free(converted);
 
   db_image_attr attrs[DB_FRAME_ATTRS];
   db_image im = {.width = frame->width, .height = frame->height, .channels = frame->channels,
-                 .type = s->type, .pixels = s->stored, .attrs = attrs};
+                 .type = s->type, .pixels = stored, .attrs = attrs};
   im.nattrs = db_frame_attrs(&frame->info, s->color.space, attrs);
   st = db_image_write_atomic(path, &im, 1, s->format == FORMAT_EXR ? "zip" : NULL, NULL, NULL, err);
-  if (st != DAYBAKE_OK) return st;
-  if (record) {
+  if (st == DAYBAKE_OK && record) {
     snprintf(record->file, sizeof record->file, "%s", rel);
     /* lossless formats: the buffer written is exactly what a reader decodes */
-    db_checksum_pixels(s->stored, count, elem, record->checksum);
+    db_checksum_pixels(stored, count, elem, record->checksum);
     snprintf(record->pixel_type, sizeof record->pixel_type, "%s", db_pixel_type_name(s->type));
     record->width = frame->width;
     record->height = frame->height;
     record->channels = frame->channels;
   }
-  return DAYBAKE_OK;
+  free(stored);
+  return st;
+}
+
+static double sink_images_color_seconds(void *self) {
+  sink_images *s = self;
+  pthread_mutex_lock(&s->lock);
+  double v = s->color_seconds;
+  pthread_mutex_unlock(&s->lock);
+  return v;
 }
 
 static void sink_images_destroy(void *self) {
   sink_images *s = self;
   db_sink_color_close(&s->color);
-  free(s->stored);
+  pthread_mutex_destroy(&s->lock);
   free(s);
 }
 
@@ -119,6 +131,8 @@ static const daybake_sink_ops sink_images_ops = {
   .finish = NULL,
   .abort = NULL,
   .destroy = sink_images_destroy,
+  .concurrent = 1,
+  .color_seconds = sink_images_color_seconds,
 };
 
 daybake_status daybake_sink_images_open(const daybake_image_options *opt, daybake_sink **out, daybake_error *err) {
@@ -155,6 +169,7 @@ daybake_status daybake_sink_images_open(const daybake_image_options *opt, daybak
                    opt->pattern);
   sink_images *s = db_calloc(1, sizeof *s, err);
   if (!s) return DAYBAKE_E_NOMEM;
+  pthread_mutex_init(&s->lock, NULL);
   strcpy(s->dir, dir);
   strcpy(s->pattern, opt->pattern);
   s->format = format;

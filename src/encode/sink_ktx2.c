@@ -368,12 +368,18 @@ static void sink_ktx2_destroy(void *self) {
   free(s);
 }
 
+static double sink_ktx2_color_seconds(void *self) {
+  sink_ktx2 *s = self;
+  return s->color.seconds + s->color_linear.seconds;
+}
+
 static const daybake_sink_ops sink_ktx2_ops = {
   .name = "texture_array",
   .add_frame = sink_ktx2_add_frame,
   .finish = sink_ktx2_finish,
   .abort = sink_ktx2_abort,
   .destroy = sink_ktx2_destroy,
+  .color_seconds = sink_ktx2_color_seconds,
 };
 
 daybake_status daybake_sink_ktx2_open(const daybake_ktx2_options *opt, daybake_sink **out, daybake_error *err) {

@@ -202,13 +202,18 @@ static void sink_stack_destroy(void *self) {
   free(s);
 }
 
+static double sink_stack_color_seconds(void *self) {
+  sink_stack *s = self;
+  return s->color.seconds;
+}
+
 static const daybake_sink_ops sink_exr_layers_ops = {
   .name = "exr_layers", .add_frame = sink_stack_add_frame, .finish = sink_stack_finish,
-  .abort = sink_stack_abort, .destroy = sink_stack_destroy,
+  .abort = sink_stack_abort, .destroy = sink_stack_destroy, .color_seconds = sink_stack_color_seconds,
 };
 static const daybake_sink_ops sink_atlas_ops = {
   .name = "atlas", .add_frame = sink_stack_add_frame, .finish = sink_stack_finish,
-  .abort = sink_stack_abort, .destroy = sink_stack_destroy,
+  .abort = sink_stack_abort, .destroy = sink_stack_destroy, .color_seconds = sink_stack_color_seconds,
 };
 
 static daybake_status stack_open(const daybake_stack_options *opt, int atlas, daybake_sink **out, daybake_error *err) {

@@ -17,6 +17,7 @@
 
 #include "core/internal.h"
 #include "daybake/video.h"
+#include "encode/encode_internal.h"
 #include "encode/overlay.h"
 #include "encode/quantize.h"
 
@@ -47,6 +48,9 @@ typedef struct video_sink {
   int64_t bitrate;
   char preset[32];
   int overlay;
+  int max_size;                 /* longest side of the encoded picture; 0 = the frame size */
+  double color_seconds;
+  char abort_note[512];         /* what abort could not do, for the bake's message */
   daybake_color_config *own_color;
   daybake_color_processor *proc;
   char colorspace[128];
@@ -56,7 +60,9 @@ typedef struct video_sink {
   /* Set up at the first frame, when the size is known. */
   int started;
   int width, height, channels;  /* source frames */
-  int enc_w, enc_h;             /* after padding to what the pixel format needs */
+  int enc_w, enc_h;             /* encoded picture: padded to what the pixel format needs, or scaled */
+  int pack_w, pack_h;           /* the quantised source picture given to swscale */
+  int scaled;
   enum AVPixelFormat pix_fmt, src_fmt;
   AVFormatContext *fmt;
   AVCodecContext *enc;
@@ -180,15 +186,34 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
   }
   const AVPixFmtDescriptor *d = av_pix_fmt_desc_get(v->pix_fmt);
   int ax = 1 << d->log2_chroma_w, ay = 1 << d->log2_chroma_h;
-  v->enc_w = (f->width + ax - 1) / ax * ax;
-  v->enc_h = (f->height + ay - 1) / ay * ay;
+  int longest = f->width > f->height ? f->width : f->height;
+  v->scaled = v->max_size > 0 && longest > v->max_size;
+  if (v->scaled) {
+    /* Scaled to the longest side, the other in proportion, each rounded to what the chroma
+     * subsampling needs (even for 4:2:0), so no padding is needed. */
+    double k = (double)v->max_size / longest;
+    v->enc_w = (int)(f->width * k / ax + 0.5) * ax;
+    v->enc_h = (int)(f->height * k / ay + 0.5) * ay;
+    if (v->enc_w > v->max_size) v->enc_w -= ax; /* an odd size: the even one below it */
+    if (v->enc_h > v->max_size) v->enc_h -= ay;
+    if (v->enc_w < ax) v->enc_w = ax;
+    if (v->enc_h < ay) v->enc_h = ay;
+    v->pack_w = f->width;
+    v->pack_h = f->height;
+    if (v->kind == VC_FFV1) v->src_fmt = f->channels == 1 ? AV_PIX_FMT_GRAY16 : AV_PIX_FMT_RGB48;
+  } else {
+    v->enc_w = (f->width + ax - 1) / ax * ax;
+    v->enc_h = (f->height + ay - 1) / ay * ay;
+    v->pack_w = v->enc_w;
+    v->pack_h = v->enc_h;
+  }
 
   size_t n = (size_t)f->width * (size_t)f->height * (size_t)f->channels;
   v->work = db_alloc(n, sizeof(float), err);
   if (!v->work) return err ? err->status : DAYBAKE_E_NOMEM;
   size_t bytes_per = v->src_fmt == AV_PIX_FMT_RGB24 ? 1 : 2;
   size_t packed_ch = v->kind == VC_FFV1 ? (size_t)f->channels : 3;
-  v->packed = db_alloc((size_t)v->enc_w * (size_t)v->enc_h * packed_ch, bytes_per, err);
+  v->packed = db_alloc((size_t)v->pack_w * (size_t)v->pack_h * packed_ch, bytes_per, err);
   if (!v->packed) return err ? err->status : DAYBAKE_E_NOMEM;
 
   v->enc = avcodec_alloc_context3(v->codec);
@@ -254,12 +279,14 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
   if (v->kind == VC_HEVC && !strcmp(v->ofmt->name, "mp4"))
     v->st->codecpar->codec_tag = MKTAG('h', 'v', 'c', '1'); /* the tag Apple players require */
   char comment[320], padded[64] = "";
-  if (v->enc_w != v->width || v->enc_h != v->height)
+  if (v->scaled)
+    snprintf(padded, sizeof padded, " (scaled to %dx%d, area filter)", v->enc_w, v->enc_h);
+  else if (v->enc_w != v->width || v->enc_h != v->height)
     snprintf(padded, sizeof padded, " (padded to %dx%d by edge replication)", v->enc_w, v->enc_h);
   snprintf(comment, sizeof comment, "daybake %s preview, colour space %s, source %dx%d%s", DAYBAKE_VERSION_STRING,
            v->colorspace, v->width, v->height, padded);
   av_dict_set(&v->fmt->metadata, "comment", comment, 0);
-  if (v->enc_w != v->width || v->enc_h != v->height) {
+  if (!v->scaled && (v->enc_w != v->width || v->enc_h != v->height)) {
     char pad[64];
     snprintf(pad, sizeof pad, "right=%d bottom=%d", v->enc_w - v->width, v->enc_h - v->height);
     av_dict_set(&v->st->metadata, "daybake_padding", pad, 0); /* kept by Matroska only */
@@ -284,14 +311,17 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
   if (v->src_fmt != AV_PIX_FMT_NONE) {
     /* Full-range RGB in, BT.709 matrix with TV (limited) range out, stated explicitly rather than
      * left to swscale's defaults (BT.601). Accurate rounding and full-chroma interpolation keep the
-     * conversion as close to the float maths as 8/10 bits allow; BITEXACT makes it CPU-independent. */
-    v->sws = sws_getContext(v->enc_w, v->enc_h, v->src_fmt, v->enc_w, v->enc_h, v->pix_fmt,
-                            SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP | SWS_BITEXACT,
+     * conversion as close to the float maths as 8/10 bits allow; BITEXACT makes it CPU-independent.
+     * A preview smaller than the map is scaled here too, by area averaging: each output pixel is the
+     * mean of the map samples it covers, so hard shadow edges neither alias nor ring. */
+    int scale_flag = v->scaled ? SWS_AREA : SWS_BICUBIC;
+    v->sws = sws_getContext(v->pack_w, v->pack_h, v->src_fmt, v->enc_w, v->enc_h, v->pix_fmt,
+                            scale_flag | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP | SWS_BITEXACT,
                             NULL, NULL, NULL);
     if (!v->sws) return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: swscale cannot convert %s to %s", v->path,
                                 av_get_pix_fmt_name(v->src_fmt), av_get_pix_fmt_name(v->pix_fmt));
     const int *coef = sws_getCoefficients(SWS_CS_ITU709);
-    if (sws_setColorspaceDetails(v->sws, coef, 1, coef, 0, 0, 1 << 16, 1 << 16) < 0)
+    if (v->kind != VC_FFV1 && sws_setColorspaceDetails(v->sws, coef, 1, coef, 0, 0, 1 << 16, 1 << 16) < 0)
       return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: swscale rejects BT.709 coefficients", v->path);
   }
   return DAYBAKE_OK;
@@ -299,7 +329,7 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
 
 /* Quantises v->work into v->packed (interleaved, padded by repeating the last column and row). */
 static void video_pack(video_sink *v) {
-  int w = v->width, h = v->height, ew = v->enc_w, eh = v->enc_h, ch = v->channels;
+  int w = v->width, h = v->height, ew = v->pack_w, eh = v->pack_h, ch = v->channels;
   int out_ch = v->kind == VC_FFV1 ? ch : 3;
   for (int y = 0; y < eh; y++) {
     const float *row = v->work + (size_t)(y < h ? y : h - 1) * (size_t)w * (size_t)ch;
@@ -334,7 +364,9 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
   memcpy(v->work, f->pixels, count * (size_t)f->channels * sizeof(float));
   if (v->overlay) db_overlay_draw(v->work, f->width, f->height, f->channels, &f->info);
   if (v->proc) {
+    double t0 = db_sink_clock();
     daybake_status s = daybake_color_processor_apply(v->proc, v->work, count, f->channels, err);
+    v->color_seconds += db_sink_clock() - t0;
     if (s != DAYBAKE_OK) { db_fail_prefix(err, "video %s: ", v->path); return s; }
   }
   video_pack(v);
@@ -342,7 +374,7 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
   char eb[400];
   int rc = av_frame_make_writable(v->frame);
   if (rc < 0) return db_fail(err, DAYBAKE_E_NOMEM, "video %s: %s", v->path, av_err(rc, eb, sizeof eb));
-  if (v->kind == VC_FFV1) {
+  if (!v->sws) {
     const uint16_t *src = v->packed;
     int ew = v->enc_w;
     if (v->channels == 1) {
@@ -360,10 +392,10 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
         }
     }
   } else {
-    int bpp = v->src_fmt == AV_PIX_FMT_RGB24 ? 3 : 6;
+    int bpp = v->src_fmt == AV_PIX_FMT_RGB24 ? 3 : v->src_fmt == AV_PIX_FMT_GRAY16 ? 2 : 6;
     const uint8_t *src_data[4] = {v->packed, NULL, NULL, NULL};
-    int src_stride[4] = {v->enc_w * bpp, 0, 0, 0};
-    sws_scale(v->sws, src_data, src_stride, 0, v->enc_h, v->frame->data, v->frame->linesize);
+    int src_stride[4] = {v->pack_w * bpp, 0, 0, 0};
+    sws_scale(v->sws, src_data, src_stride, 0, v->pack_h, v->frame->data, v->frame->linesize);
   }
   v->frame->pts = v->frames;
   v->frame->color_primaries = v->enc->color_primaries;
@@ -407,13 +439,25 @@ static void video_abort(void *self) {
   video_sink *v = self;
   if (!v->started) return;
   /* With at least one frame the video is worth keeping: finalise it so it plays. */
-  if (v->frames > 0 && video_close(v, NULL) == DAYBAKE_OK) return;
+  if (v->frames > 0) {
+    daybake_error e;
+    memset(&e, 0, sizeof e);
+    if (video_close(v, &e) == DAYBAKE_OK) return;
+    snprintf(v->abort_note, sizeof v->abort_note, "could not finalise the video with its %lld frames, so it was removed: %.400s",
+             (long long)v->frames, e.message);
+  }
   video_release(v);
   remove(v->part_path);
   v->started = 0;
 }
 
-static const daybake_sink_ops video_ops = {"video", video_add_frame, video_finish, video_abort, video_destroy};
+static double video_color_seconds(void *self) { return ((video_sink *)self)->color_seconds; }
+static const char *video_abort_note(void *self) { return ((video_sink *)self)->abort_note; }
+
+static const daybake_sink_ops video_ops = {
+  .name = "video", .add_frame = video_add_frame, .finish = video_finish, .abort = video_abort,
+  .destroy = video_destroy, .color_seconds = video_color_seconds, .abort_note = video_abort_note,
+};
 
 daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake_sink **out, daybake_error *err) {
   *out = NULL;
@@ -465,6 +509,8 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
   v->bitrate = opt->bitrate;
   snprintf(v->preset, sizeof v->preset, "%s", preset);
   v->overlay = opt->overlay;
+  if (opt->max_size < 0) { video_destroy(v); return db_fail(err, DAYBAKE_E_INVALID, "output.video_size: %d (0 = full size, or pixels)", opt->max_size); }
+  v->max_size = opt->max_size;
   v->path = strdup(path);
   size_t plen = strlen(path) + 6;
   v->part_path = malloc(plen);

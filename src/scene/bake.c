@@ -4,6 +4,7 @@
  * a valid manifest that lists them ("complete": false). */
 #define _POSIX_C_SOURCE 200809L /* POSIX calls (strtok_r, clock_gettime, isatty) under -std=c11 */
 #include <errno.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,7 +22,7 @@
 #include "daybake/scene.h"
 #include "daybake/video.h"
 #include "scene/bake_internal.h"
-#include "scene/lightmap.h"
+#include "scene/pipeline.h"
 
 #define EARTH_RADIUS_M 6371008.8
 #define MAX_SINKS 8
@@ -274,7 +275,7 @@ typedef struct bake_state {
   daybake_tracer *tracer;
   daybake_heightmap hm;
   daybake_sun_frame *frames;
-  float *vis, *slope, *lm, *svf;
+  float *svf;
   int atlas_cols, atlas_rows;
 } bake_state;
 
@@ -284,9 +285,6 @@ static void bake_state_free(bake_state *st) {
   daybake_color_config_free(st->color);
   daybake_heightmap_free(&st->hm);
   free(st->frames);
-  free(st->vis);
-  free(st->slope);
-  free(st->lm);
   free(st->svf);
 }
 
@@ -319,6 +317,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     vo.color = st->color;
     vo.colorspace = nonempty(sc->output.video_colorspace);
     vo.overlay = sc->output.overlay;
+    vo.max_size = sc->output.video_size;
     daybake_sink *v;
     if ((s = daybake_sink_video_open(&vo, &v, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.video: ");
     st->sinks[st->nsinks++] = v;
@@ -370,6 +369,51 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   return DAYBAKE_OK;
 }
 
+/* Aborts every sink, the ones that keep partial output (the video) last, and adds what an abort
+ * could not keep to the failure message. */
+static void abort_sinks(bake_state *st, daybake_error *err) {
+  for (int pass = 0; pass < 2; pass++)
+    for (int k = 0; k < st->nsinks; k++)
+      if ((strcmp(daybake_sink_name(st->sinks[k]), "video") == 0) == pass) daybake_sink_abort(st->sinks[k]);
+  for (int k = 0; err && k < st->nsinks; k++) {
+    const char *note = daybake_sink_abort_note(st->sinks[k]);
+    if (!*note) continue;
+    size_t len = strlen(err->message);
+    snprintf(err->message + len, sizeof err->message - len, "; %s: %s", daybake_sink_name(st->sinks[k]), note);
+  }
+}
+
+/* Runs fn on a thread of its own whose OpenMP default is `threads`, for a library call that takes
+ * no thread count: OpenMP's nthreads setting belongs to each thread, so the caller's stays as it is. */
+typedef struct sky_view_job {
+  const daybake_heightmap *hm;
+  daybake_edge edge;
+  float *svf;
+  int threads;
+  daybake_status status;
+  daybake_error err;
+} sky_view_job;
+
+static void *sky_view_thread(void *arg) {
+  sky_view_job *j = arg;
+#ifdef _OPENMP
+  omp_set_num_threads(j->threads);
+#endif
+  j->status = daybake_sky_view(j->hm, j->edge, 0, j->svf, &j->err);
+  return NULL;
+}
+
+static daybake_status sky_view_threads(const daybake_heightmap *hm, daybake_edge edge, int threads, float *svf,
+                                       daybake_error *err) {
+  sky_view_job j = {.hm = hm, .edge = edge, .svf = svf, .threads = threads};
+  pthread_t t;
+  if (pthread_create(&t, NULL, sky_view_thread, &j) != 0)
+    return db_fail(err, DAYBAKE_E_NOMEM, "sky view: cannot start a thread");
+  pthread_join(t, NULL);
+  if (j.status != DAYBAKE_OK && err) *err = j.err;
+  return j.status;
+}
+
 daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   daybake_bake_options opt;
@@ -377,14 +421,18 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   if (result) memset(result, 0, sizeof *result);
   daybake_status s = daybake_scene_validate(sc, err);
   if (s != DAYBAKE_OK) return s;
-#ifdef _OPENMP
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
-#endif
+  double t_call = now_s();
+  daybake_bake_stats *stats = result ? &result->stats : NULL;
   if (opt.threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt.threads);
+#ifdef _OPENMP
+  int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+#else
+  int threads = 1;
+#endif
 
   bake_state st;
   memset(&st, 0, sizeof st);
-  int nframes = 0, done = 0, dir_existed = 1;
+  int nframes = 0, done = 0, listed = 0, dir_existed = 1;
   char dir[DAYBAKE_PATH_MAX];
   char manifest_path[DAYBAKE_PATH_MAX * 2 + 32] = "";
   char warning[512];
@@ -414,6 +462,15 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
 
   daybake_trace_options to;
   scene_trace_options(sc, &models, &to);
+  int workers, in_flight;
+  bake_pipeline_plan(threads, count, (size_t)st.hm.width * (size_t)st.hm.height * (size_t)models.channels * sizeof(float),
+                     &workers, &to.threads, &in_flight);
+  if (stats) {
+    stats->threads = threads;
+    stats->workers = workers;
+    stats->trace_threads = to.threads;
+    stats->in_flight = in_flight;
+  }
   if ((s = daybake_tracer_create(&st.hm, &to, &st.tracer, err)) != DAYBAKE_OK) goto fail;
   {
     double *az = db_alloc((size_t)count, sizeof(double), err);
@@ -429,13 +486,9 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   }
 
   size_t n = (size_t)st.hm.width * (size_t)st.hm.height;
-  st.vis = db_alloc(n, sizeof(float), err);
-  st.lm = db_alloc(n * (size_t)models.channels, sizeof(float), err);
-  if (models.channels == 3) st.slope = db_alloc(n, sizeof(float), err);
-  if (!st.vis || !st.lm || (models.channels == 3 && !st.slope)) { s = DAYBAKE_E_NOMEM; goto fail; }
   if (models.sky_svf) {
     if (!(st.svf = db_alloc(n, sizeof(float), err))) { s = DAYBAKE_E_NOMEM; goto fail; }
-    if ((s = daybake_sky_view(&st.hm, sc->terrain.edge, 0, st.svf, err)) != DAYBAKE_OK) goto fail;
+    if ((s = sky_view_threads(&st.hm, sc->terrain.edge, threads, st.svf, err)) != DAYBAKE_OK) goto fail;
   }
 
   if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st.color, err)) != DAYBAKE_OK) {
@@ -490,89 +543,42 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
     snprintf(result->manifest, sizeof result->manifest, "%s", manifest_path);
   }
 
-  double t0 = now_s();
-  for (int i = first; i <= last; i++) {
-    if (opt.cancel && *opt.cancel) { s = db_fail(err, DAYBAKE_E_INTERRUPTED, "interrupted after %d of %d frames", done, count); goto fail_output; }
-    const daybake_sun_frame *f = &st.frames[i];
-    double az = db_wrap360(f->pos.azimuth_deg - sc->terrain.north_offset);
-    double el = f->pos.elevation_deg;
-    lightmap_light light;
-    light.ambient = sc->light.ambient;
-    light.channels = models.channels;
-    double tr[3] = {1, 1, 1};
-    if (models.atmosphere) daybake_sun_transmittance(f->pos.elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity, tr);
-    for (int k = 0; k < 3; k++) {
-      light.sun_rgb[k] = sc->light.sun_color[k] * tr[k];
-      light.shadow_rgb[k] = sc->light.shadow_color[k];
-    }
-    int night = el <= (models.soft ? -DAYBAKE_SUN_RADIUS_DEG : 0.0);
-    if (!night) {
-      if ((s = daybake_tracer_shadow(st.tracer, az, el, st.vis, err)) != DAYBAKE_OK) {
-        db_fail_prefix(err, "frame %d: ", i);
-        goto fail_output;
-      }
-      /* Grey lightmaps compose in place over the slope term: one buffer less per sample. */
-      float *slope = models.channels == 1 ? st.lm : st.slope;
-      if ((s = daybake_slope(&st.hm, sc->terrain.normals, sc->terrain.edge, az, el, slope, err)) != DAYBAKE_OK) goto fail_output;
-      lightmap_compose(&light, st.vis, slope, st.svf, st.hm.holes ? st.hm.h : NULL, n, st.lm);
-    } else {
-      lightmap_compose(&light, NULL, NULL, st.svf, st.hm.holes ? st.hm.h : NULL, n, st.lm);
-    }
-    daybake_frame frame;
-    memset(&frame, 0, sizeof frame);
-    frame.info.index = i;
-    frame.info.utc = f->utc;
-    snprintf(frame.info.utc_text, sizeof frame.info.utc_text, "%s", f->utc_text);
-    snprintf(frame.info.local_text, sizeof frame.info.local_text, "%s", f->local_text);
-    frame.info.azimuth_deg = f->pos.azimuth_deg;
-    frame.info.elevation_deg = el;
-    frame.width = st.hm.width;
-    frame.height = st.hm.height;
-    frame.channels = models.channels;
-    frame.pixels = st.lm;
-    daybake_frame_record rec, image_rec;
-    memset(&image_rec, 0, sizeof image_rec);
-    for (int k = 0; k < st.nsinks; k++) {
-      if ((s = daybake_sink_add_frame(st.sinks[k], &frame, &rec, err)) != DAYBAKE_OK) {
-        db_fail_prefix(err, "frame %d: %s: ", i, daybake_sink_name(st.sinks[k]));
-        goto fail_output;
-      }
-      if (st.sinks[k] == st.images) image_rec = rec;
-    }
-    if ((s = daybake_manifest_add_frame(st.manifest, &frame.info, &image_rec, err)) != DAYBAKE_OK) goto fail_output;
-    done++;
-    if (result) result->frames_written = done;
-    if (opt.progress) {
-      daybake_bake_progress p = {done, count, i, now_s() - t0};
-      opt.progress(opt.user, &p);
-    }
-  }
-  for (int k = 0; k < st.nsinks; k++) {
-    if ((s = daybake_sink_finish(st.sinks[k], err)) != DAYBAKE_OK) {
-      db_fail_prefix(err, "%s: ", daybake_sink_name(st.sinks[k]));
-      goto fail_output;
-    }
-  }
+  bake_pipeline pl = {
+    .sc = sc, .models = &models, .hm = &st.hm, .svf = st.svf, .tracer = st.tracer, .frames = st.frames,
+    .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
+    .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
+    .opt = &opt, .result = result,
+  };
+  if (stats) stats->load_s = now_s() - t_call;
+  s = bake_pipeline_run(&pl, &done, &listed, err);
+  if (result) result->frames_written = listed;
+  if (s != DAYBAKE_OK) goto fail_output;
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;
   bake_state_free(&st);
+  if (stats) stats->wall_s = now_s() - t_call;
   return s;
 
 fail_output:
   /* Frames already written stay, with a manifest that says the bake is incomplete; when none was
-   * written, nothing is left behind (the sinks remove their empty files on abort). */
-  for (int k = 0; k < st.nsinks; k++) daybake_sink_abort(st.sinks[k]);
+   * written, nothing is left behind (the sinks remove their empty files on abort) and a previous
+   * bake's manifest in the folder is left as it was (the manifest is first written with the first
+   * frame). The video is finalised last, after the other outputs have removed their temp files:
+   * on a full disk that is the space its trailer needs. */
+  abort_sinks(&st, err);
   if (st.manifest) {
     daybake_error ignored;
-    daybake_manifest_close(st.manifest, 0, &ignored);
+    if (listed > 0) daybake_manifest_close(st.manifest, 0, &ignored);
+    else daybake_manifest_discard(st.manifest);
     st.manifest = NULL;
-    if (done == 0) remove(manifest_path);
   }
-  if (done == 0 && !dir_existed) remove(dir); /* only succeeds when the folder is empty */
+  if (listed == 0 && !dir_existed) remove(dir); /* only succeeds when the folder is empty */
   bake_state_free(&st);
+  if (stats) stats->wall_s = now_s() - t_call;
   return s;
 
 fail:
   bake_state_free(&st);
+  if (stats) stats->wall_s = now_s() - t_call;
   return s;
 }

@@ -14,8 +14,9 @@ typedef struct lightmap_light {
 
 /* out has n*channels floats. slope (max(0, N.L)) and visibility may be NULL for a night frame
  * (ambient only); sky (sky-view factor) NULL means 1. Holes (NaN heights) give 0. Values are
- * clamped to [0, 1]. */
+ * clamped to [0, 1]. threads: OpenMP threads to use (0 = the calling thread's default); the bytes
+ * do not depend on it. */
 void lightmap_compose(const lightmap_light *light, const float *visibility, const float *slope,
-                      const float *sky, const float *heights, size_t n, float *out);
+                      const float *sky, const float *heights, size_t n, int threads, float *out);
 
 #endif

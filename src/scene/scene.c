@@ -17,7 +17,8 @@
 
 typedef enum key_type {
   K_STR, K_PATH_PRESET, K_PATH_OUT, K_DOUBLE, K_INT, K_U64, K_BOOL, K_SWITCH, K_COLOR,
-  K_METHOD, K_EDGE, K_NORMALS, K_SUNMODE, K_SKY, K_NODATA, K_NODATA_MODE, K_DELTAT, K_I64
+  K_METHOD, K_EDGE, K_NORMALS, K_SUNMODE, K_SKY, K_NODATA, K_NODATA_MODE, K_DELTAT, K_I64,
+  K_INT_FULL /* an int, or `full` for 0 */
 } key_type;
 
 typedef struct key_def {
@@ -78,6 +79,7 @@ static const key_def keys[] = {
   {{"output", "image_bits", "int", "0", "bits", "EXR 16 (half) or 32; PNG/TIFF 8 or 16; 0 = format default (EXR 16, PNG/TIFF 8)"}, K_INT, F(output.image_bits), 0, 32},
   {{"output", "image_colorspace", "colorspace", "", "", "OCIO space of the images; empty = lin_rec709 for EXR, srgb_texture for PNG/TIFF"}, K_STR, F(output.image_colorspace), 0, 0},
   {{"output", "video", "file", "", "", "preview video relative to dir: .mp4 (H.264), .mkv (FFV1 lossless), .mov (ProRes 422 HQ); empty = none"}, K_STR, F(output.video), 0, 0},
+  {{"output", "video_size", "int|full", "1024", "pixels", "longest side of the preview video, scaled down with an area filter (never up; even sizes for 4:2:0); 0 or full = the map size. Lightmaps are never scaled"}, K_INT_FULL, F(output.video_size), 0, 65536},
   {{"output", "video_codec", "auto|h264|hevc|ffv1|prores", "auto", "", "override the codec chosen by extension"}, K_STR, F(output.video_codec), 0, 0},
   {{"output", "fps", "number", "24", "frames/s", "video frame rate"}, K_DOUBLE, F(output.fps), 0.01, 1000},
   {{"output", "crf", "int", "-1", "", "H.264/HEVC constant rate factor; -1 = default"}, K_INT, F(output.crf), -1, 51},
@@ -180,6 +182,9 @@ static daybake_status set_key(daybake_scene *sc, const key_def *k, const char *v
     *(double *)field = d;
     return DAYBAKE_OK;
   }
+  case K_INT_FULL:
+    if (!strcmp(value, "full")) { *(int *)field = 0; return DAYBAKE_OK; }
+    /* fall through */
   case K_INT: case K_I64: case K_U64: {
     double d;
     if (parse_number(value, &d) != 0 || d != floor(d)) return BAD("an integer");
@@ -191,7 +196,7 @@ static daybake_status set_key(daybake_scene *sc, const key_def *k, const char *v
     }
     if (d < k->min || d > k->max)
       return db_fail(err, DAYBAKE_E_INVALID, "%s.%s: %s is outside [%g, %g]", sec, key, value, k->min, k->max);
-    if (k->type == K_INT) *(int *)field = (int)d; else *(int64_t *)field = (int64_t)d;
+    if (k->type == K_INT || k->type == K_INT_FULL) *(int *)field = (int)d; else *(int64_t *)field = (int64_t)d;
     return DAYBAKE_OK;
   }
   case K_BOOL: {
@@ -512,7 +517,7 @@ char *daybake_scene_to_json(const daybake_scene *sc) {
       if (isnan(*(const double *)field)) db_buf_puts(&b, "\"auto\"");
       else db_buf_printf(&b, "%.17g", *(const double *)field);
       break;
-    case K_INT: case K_BOOL: case K_NODATA_MODE:
+    case K_INT: case K_INT_FULL: case K_BOOL: case K_NODATA_MODE:
       if (k->type == K_BOOL) db_buf_puts(&b, *(const int *)field ? "true" : "false");
       else if (k->type == K_NODATA_MODE) db_buf_puts(&b, *(const int *)field ? "\"hole\"" : "\"fill\"");
       else db_buf_printf(&b, "%d", *(const int *)field);

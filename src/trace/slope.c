@@ -32,6 +32,12 @@ static inline double horn_fill(double v, double centre, double opposite) {
 
 daybake_status daybake_slope(const daybake_heightmap *hm, daybake_normal_alg alg, daybake_edge edge,
                              double azimuth_deg, double elevation_deg, float *out, daybake_error *err) {
+  return trace_slope_threads(hm, alg, edge, azimuth_deg, elevation_deg, 0, out, err);
+}
+
+daybake_status trace_slope_threads(const daybake_heightmap *hm, daybake_normal_alg alg, daybake_edge edge,
+                                   double azimuth_deg, double elevation_deg, int threads, float *out,
+                                   daybake_error *err) {
   if (!hm || !hm->h || hm->width < 1 || hm->height < 1)
     return db_fail(err, DAYBAKE_E_INVALID, "slope: empty heightmap");
   if (!(hm->dx > 0) || !(hm->dy > 0) || !isfinite(hm->dx) || !isfinite(hm->dy))
@@ -48,7 +54,8 @@ daybake_status daybake_slope(const daybake_heightmap *hm, daybake_normal_alg alg
   const double le = sin(az) * cos(el), ly = sin(el), ls = -cos(az) * cos(el);
   const double dx = hm->dx, dy = hm->dy;
 
-#pragma omp parallel for schedule(static)
+  daybake_trace_options nt = {.threads = threads};
+#pragma omp parallel for schedule(static) num_threads(trace_threads(&nt))
   for (long j = 0; j < H; j++) {
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;

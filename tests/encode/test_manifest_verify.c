@@ -4,6 +4,7 @@
 #include <stdint.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "daybake/encode.h"
 #include "encode/json_reader.h"
@@ -62,10 +63,9 @@ int main(void) {
   CHECK(daybake_manifest_open(manifest, "[1]", &m, &err) == DAYBAKE_E_INVALID);
   CHECK_OK(daybake_manifest_open(manifest, "{\"name\": \"test \\\"scene\\\"\", \"frames\": 3}", &m, &err), &err);
   if (!m) return test_done();
-  db_json *v = load(manifest);
-  CHECK(v && db_json_member(v, "complete") && db_json_member(v, "complete")->type == DB_JSON_FALSE);
-  CHECK(v && db_json_member(v, "frames")->count == 0);
-  db_json_free(v);
+  /* Nothing on disk until the first frame: a bake that fails before it keeps a previous manifest. */
+  CHECK(access(manifest, F_OK) != 0);
+  db_json *v;
   CHECK(daybake_manifest_set(m, "atlas", "{\"columns\": 2,", &err) == DAYBAKE_E_FORMAT);
   CHECK(daybake_manifest_set(m, "frames", "[]", &err) == DAYBAKE_E_INVALID);
   CHECK_OK(daybake_manifest_set(m, "atlas", "{\"columns\": 1}", &err), &err);
