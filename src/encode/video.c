@@ -61,8 +61,10 @@ typedef struct video_sink {
   int started;
   int width, height, channels;  /* source frames */
   int enc_w, enc_h;             /* encoded picture: padded to what the pixel format needs, or scaled */
-  int pack_w, pack_h;           /* the quantised source picture given to swscale */
+  int pic_w, pic_h;             /* the picture after scaling (the source size when not scaled) */
   int scaled;
+  struct SwsContext *fsws;      /* scaled: scene-linear float source -> float picture */
+  float *planes;                /* scaled colour frames: the source, then the picture, as G, B, R planes */
   enum AVPixelFormat pix_fmt, src_fmt;
   AVFormatContext *fmt;
   AVCodecContext *enc;
@@ -130,6 +132,10 @@ static void video_release(video_sink *v) {
   av_packet_free(&v->pkt);
   sws_freeContext(v->sws);
   v->sws = NULL;
+  sws_freeContext(v->fsws);
+  v->fsws = NULL;
+  free(v->planes);
+  v->planes = NULL;
   free(v->work);
   free(v->packed);
   v->work = NULL;
@@ -198,22 +204,21 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
     if (v->enc_h > v->max_size) v->enc_h -= ay;
     if (v->enc_w < ax) v->enc_w = ax;
     if (v->enc_h < ay) v->enc_h = ay;
-    v->pack_w = f->width;
-    v->pack_h = f->height;
-    if (v->kind == VC_FFV1) v->src_fmt = f->channels == 1 ? AV_PIX_FMT_GRAY16 : AV_PIX_FMT_RGB48;
+    v->pic_w = v->enc_w;
+    v->pic_h = v->enc_h;
   } else {
     v->enc_w = (f->width + ax - 1) / ax * ax;
     v->enc_h = (f->height + ay - 1) / ay * ay;
-    v->pack_w = v->enc_w;
-    v->pack_h = v->enc_h;
+    v->pic_w = f->width;
+    v->pic_h = f->height;
   }
 
-  size_t n = (size_t)f->width * (size_t)f->height * (size_t)f->channels;
+  size_t n = (size_t)v->pic_w * (size_t)v->pic_h * (size_t)f->channels;
   v->work = db_alloc(n, sizeof(float), err);
   if (!v->work) return err ? err->status : DAYBAKE_E_NOMEM;
   size_t bytes_per = v->src_fmt == AV_PIX_FMT_RGB24 ? 1 : 2;
   size_t packed_ch = v->kind == VC_FFV1 ? (size_t)f->channels : 3;
-  v->packed = db_alloc((size_t)v->pack_w * (size_t)v->pack_h * packed_ch, bytes_per, err);
+  v->packed = db_alloc((size_t)v->enc_w * (size_t)v->enc_h * packed_ch, bytes_per, err);
   if (!v->packed) return err ? err->status : DAYBAKE_E_NOMEM;
 
   v->enc = avcodec_alloc_context3(v->codec);
@@ -302,6 +307,22 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
   av_dict_free(&mux_opts);
   if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: writing the header: %s", v->path, av_err(rc, eb, sizeof eb));
 
+  if (v->scaled) {
+    /* The preview is scaled in scene-linear light, before the overlay and the colour conversion,
+     * by area averaging: each picture pixel is the mean light of the map samples it covers (hard
+     * shadow edges neither alias nor ring), and the colour conversion and the rest run on the
+     * small picture only. */
+    enum AVPixelFormat ff = f->channels == 1 ? AV_PIX_FMT_GRAYF32 : AV_PIX_FMT_GBRPF32;
+    v->fsws = sws_getContext(f->width, f->height, ff, v->enc_w, v->enc_h, ff, SWS_AREA | SWS_ACCURATE_RND | SWS_BITEXACT,
+                             NULL, NULL, NULL);
+    if (!v->fsws)
+      return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: swscale cannot scale %s %dx%d to %dx%d", v->path,
+                     av_get_pix_fmt_name(ff), f->width, f->height, v->enc_w, v->enc_h);
+    if (f->channels == 3) {
+      size_t planes = 3 * ((size_t)f->width * (size_t)f->height + (size_t)v->enc_w * (size_t)v->enc_h);
+      if (!(v->planes = db_alloc(planes, sizeof(float), err))) return err ? err->status : DAYBAKE_E_NOMEM;
+    }
+  }
   v->frame->format = v->pix_fmt;
   v->frame->width = v->enc_w;
   v->frame->height = v->enc_h;
@@ -312,24 +333,48 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
     /* Full-range RGB in, BT.709 matrix with TV (limited) range out, stated explicitly rather than
      * left to swscale's defaults (BT.601). Accurate rounding and full-chroma interpolation keep the
      * conversion as close to the float maths as 8/10 bits allow; BITEXACT makes it CPU-independent.
-     * A preview smaller than the map is scaled here too, by area averaging: each output pixel is the
-     * mean of the map samples it covers, so hard shadow edges neither alias nor ring. */
-    int scale_flag = v->scaled ? SWS_AREA : SWS_BICUBIC;
-    v->sws = sws_getContext(v->pack_w, v->pack_h, v->src_fmt, v->enc_w, v->enc_h, v->pix_fmt,
-                            scale_flag | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP | SWS_BITEXACT,
+     */
+    v->sws = sws_getContext(v->enc_w, v->enc_h, v->src_fmt, v->enc_w, v->enc_h, v->pix_fmt,
+                            SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP | SWS_BITEXACT,
                             NULL, NULL, NULL);
     if (!v->sws) return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: swscale cannot convert %s to %s", v->path,
                                 av_get_pix_fmt_name(v->src_fmt), av_get_pix_fmt_name(v->pix_fmt));
     const int *coef = sws_getCoefficients(SWS_CS_ITU709);
-    if (v->kind != VC_FFV1 && sws_setColorspaceDetails(v->sws, coef, 1, coef, 0, 0, 1 << 16, 1 << 16) < 0)
+    if (sws_setColorspaceDetails(v->sws, coef, 1, coef, 0, 0, 1 << 16, 1 << 16) < 0)
       return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: swscale rejects BT.709 coefficients", v->path);
   }
   return DAYBAKE_OK;
 }
 
+/* Scales the source frame into v->work (the picture), in float. */
+static void video_scale(video_sink *v, const float *src) {
+  int w = v->width, h = v->height, pw = v->pic_w, ph = v->pic_h;
+  if (v->channels == 1) {
+    const uint8_t *sd[4] = {(const uint8_t *)src, NULL, NULL, NULL};
+    int ss[4] = {w * 4, 0, 0, 0};
+    uint8_t *dd[4] = {(uint8_t *)v->work, NULL, NULL, NULL};
+    int ds[4] = {pw * 4, 0, 0, 0};
+    sws_scale(v->fsws, sd, ss, 0, h, dd, ds);
+    return;
+  }
+  /* GBRP plane order: 0 = G, 1 = B, 2 = R. */
+  static const int plane_of[3] = {2, 0, 1};
+  size_t n = (size_t)w * (size_t)h, pn = (size_t)pw * (size_t)ph;
+  float *in = v->planes, *out = v->planes + 3 * n;
+  for (size_t i = 0; i < n; i++)
+    for (int c = 0; c < 3; c++) in[(size_t)plane_of[c] * n + i] = src[3 * i + (size_t)c];
+  const uint8_t *sd[4] = {(const uint8_t *)in, (const uint8_t *)(in + n), (const uint8_t *)(in + 2 * n), NULL};
+  int ss[4] = {w * 4, w * 4, w * 4, 0};
+  uint8_t *dd[4] = {(uint8_t *)out, (uint8_t *)(out + pn), (uint8_t *)(out + 2 * pn), NULL};
+  int ds[4] = {pw * 4, pw * 4, pw * 4, 0};
+  sws_scale(v->fsws, sd, ss, 0, h, dd, ds);
+  for (size_t i = 0; i < pn; i++)
+    for (int c = 0; c < 3; c++) v->work[3 * i + (size_t)c] = out[(size_t)plane_of[c] * pn + i];
+}
+
 /* Quantises v->work into v->packed (interleaved, padded by repeating the last column and row). */
 static void video_pack(video_sink *v) {
-  int w = v->width, h = v->height, ew = v->pack_w, eh = v->pack_h, ch = v->channels;
+  int w = v->pic_w, h = v->pic_h, ew = v->enc_w, eh = v->enc_h, ch = v->channels;
   int out_ch = v->kind == VC_FFV1 ? ch : 3;
   for (int y = 0; y < eh; y++) {
     const float *row = v->work + (size_t)(y < h ? y : h - 1) * (size_t)w * (size_t)ch;
@@ -360,9 +405,10 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
     return db_fail(err, DAYBAKE_E_INVALID, "video %s: frame %d is %dx%dx%d, earlier frames were %dx%dx%d", v->path,
                    f->info.index, f->width, f->height, f->channels, v->width, v->height, v->channels);
   }
-  size_t count = (size_t)f->width * (size_t)f->height;
-  memcpy(v->work, f->pixels, count * (size_t)f->channels * sizeof(float));
-  if (v->overlay) db_overlay_draw(v->work, f->width, f->height, f->channels, &f->info);
+  size_t count = (size_t)v->pic_w * (size_t)v->pic_h;
+  if (v->scaled) video_scale(v, f->pixels);
+  else memcpy(v->work, f->pixels, count * (size_t)f->channels * sizeof(float));
+  if (v->overlay) db_overlay_draw(v->work, v->pic_w, v->pic_h, f->channels, &f->info);
   if (v->proc) {
     double t0 = db_sink_clock();
     daybake_status s = daybake_color_processor_apply(v->proc, v->work, count, f->channels, err);
@@ -374,7 +420,7 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
   char eb[400];
   int rc = av_frame_make_writable(v->frame);
   if (rc < 0) return db_fail(err, DAYBAKE_E_NOMEM, "video %s: %s", v->path, av_err(rc, eb, sizeof eb));
-  if (!v->sws) {
+  if (v->kind == VC_FFV1) {
     const uint16_t *src = v->packed;
     int ew = v->enc_w;
     if (v->channels == 1) {
@@ -392,10 +438,10 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
         }
     }
   } else {
-    int bpp = v->src_fmt == AV_PIX_FMT_RGB24 ? 3 : v->src_fmt == AV_PIX_FMT_GRAY16 ? 2 : 6;
+    int bpp = v->src_fmt == AV_PIX_FMT_RGB24 ? 3 : 6;
     const uint8_t *src_data[4] = {v->packed, NULL, NULL, NULL};
-    int src_stride[4] = {v->pack_w * bpp, 0, 0, 0};
-    sws_scale(v->sws, src_data, src_stride, 0, v->pack_h, v->frame->data, v->frame->linesize);
+    int src_stride[4] = {v->enc_w * bpp, 0, 0, 0};
+    sws_scale(v->sws, src_data, src_stride, 0, v->enc_h, v->frame->data, v->frame->linesize);
   }
   v->frame->pts = v->frames;
   v->frame->color_primaries = v->enc->color_primaries;
