@@ -22,7 +22,7 @@
 #include "trace/trace_internal.h"
 
 /* A frame's buffer is counted in frames held at once: two beyond the ones being traced keep the
- * ordered outputs busy while the tracers start the next frames; maps above this size keep one. */
+ * ordered outputs busy while the tracers start the next frames; frames of this size or more keep one. */
 #define PIPELINE_SPARE_FRAMES 2
 #define PIPELINE_LARGE_FRAME_BYTES ((size_t)256 << 20)
 #define MAX_PIPE_SINKS 16
@@ -34,7 +34,7 @@ void bake_pipeline_plan(int threads, int count, size_t frame_bytes, int *workers
   if (w < 1) w = 1;
   *workers = w;
   *trace_threads = threads / w > 1 ? threads / w : 1;
-  int spare = frame_bytes > PIPELINE_LARGE_FRAME_BYTES ? 1 : PIPELINE_SPARE_FRAMES;
+  int spare = frame_bytes >= PIPELINE_LARGE_FRAME_BYTES ? 1 : PIPELINE_SPARE_FRAMES;
   int k = w + spare;
   *in_flight = k < count ? k : (count > 0 ? count : 1);
 }
