@@ -48,6 +48,7 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS C CXX)
+find_package(Threads REQUIRED)
 # Debian 12's OpenImageIOConfig.cmake lists /usr/include/opencv4 (absent without libopencv-dev)
 # among its include paths, which CMake rejects; its pkg-config file is correct.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -79,7 +80,7 @@ function(daybake_stage name)
   set_target_properties(daybake_${name}_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(daybake_${name}_obj PUBLIC
     "${PROJECT_SOURCE_DIR}/include" "${PROJECT_BINARY_DIR}/include" "${PROJECT_SOURCE_DIR}/src")
-  target_link_libraries(daybake_${name}_obj PUBLIC ${ARG_PACKAGES} OpenMP::OpenMP_C m)
+  target_link_libraries(daybake_${name}_obj PUBLIC ${ARG_PACKAGES} OpenMP::OpenMP_C Threads::Threads m)
   target_compile_definitions(daybake_${name}_obj PRIVATE
     DAYBAKE_VERSION_STRING="${PROJECT_VERSION}"
     DAYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -119,7 +120,7 @@ target_include_directories(daybake_scene_obj PRIVATE "${PROJECT_BINARY_DIR}/gene
 # daybake_* through cmake/daybake.map) and static (PIC, for plugins and static programs).
 set(_daybake_objects "")
 set(_daybake_packages PkgConfig::OIIO PkgConfig::OCIO PkgConfig::FFMPEG PkgConfig::INIH PkgConfig::XXHASH
-    OpenMP::OpenMP_C OpenMP::OpenMP_CXX m)
+    OpenMP::OpenMP_C OpenMP::OpenMP_CXX Threads::Threads m)
 foreach(_stage ${DAYBAKE_STAGES})
   list(APPEND _daybake_objects $<TARGET_OBJECTS:daybake_${_stage}_obj>)
 endforeach()
