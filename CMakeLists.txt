@@ -34,6 +34,8 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# GDAL reads and writes georeferenced rasters (its CMake config package, GDAL::GDAL).
+find_package(GDAL CONFIG REQUIRED)
 
 set(DAYBAKE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real DEMs used by tests and benchmarks (tests skip when absent)")
@@ -54,10 +56,10 @@ endfunction()
 
 daybake_stage(core)
 daybake_stage(sun DEPS daybake_core)
-daybake_stage(terrain DEPS daybake_core PkgConfig::OIIO)
+daybake_stage(terrain DEPS daybake_core PkgConfig::OIIO GDAL::GDAL)
 daybake_stage(trace DEPS daybake_terrain daybake_core)
 daybake_stage(color DEPS daybake_core PkgConfig::OCIO)
-daybake_stage(encode DEPS daybake_color daybake_core PkgConfig::OIIO PkgConfig::FFMPEG PkgConfig::XXHASH)
+daybake_stage(encode DEPS daybake_color daybake_core PkgConfig::OIIO PkgConfig::FFMPEG PkgConfig::XXHASH GDAL::GDAL)
 daybake_stage(scene DEPS daybake_encode daybake_trace daybake_sun daybake_terrain daybake_color daybake_core PkgConfig::INIH)
 target_link_libraries(daybake_color PUBLIC OpenMP::OpenMP_CXX)
 

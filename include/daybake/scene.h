@@ -35,7 +35,9 @@ typedef struct daybake_scene {
     int has_nodata;
     double nodata;
     int nodata_hole;                  /* 1: holes (no shadow, bake as 0); 0: fill (default) */
-    double north_offset;              /* degrees from grid-up to true north, clockwise */
+    double north_offset;              /* degrees: true azimuth of grid-up (subtracted from the sun
+                                         azimuth); NAN = auto (the file's grid convergence, else 0) */
+    int band;                         /* band (channel) of the heightmap file, 1-based */
     daybake_normal_alg normals;
   } terrain;
 
@@ -85,7 +87,14 @@ typedef struct daybake_scene {
     int mipmaps;
     char texture_colorspace[64];
     char ocio_config[DAYBAKE_PATH_MAX];
+    char sun_hours[DAYBAKE_PATH_MAX];   /* GeoTIFF of hours of direct sun, relative to dir; "" none */
+    char irradiation[DAYBAKE_PATH_MAX]; /* GeoTIFF of clear-sky direct irradiation, Wh/m^2; "" none */
   } output;
+
+  /* Which keys a preset or --set gave (bit i = key i of daybake_scene_keys), so that values a
+   * heightmap file declares are used unless the user set them. The built-in default scene's own
+   * values count as not given. */
+  uint64_t given[2];
 } daybake_scene;
 
 /* Every key with its type, default, unit and meaning, as printed by `daybake bake --keys` and
@@ -104,6 +113,8 @@ daybake_status daybake_scene_default(daybake_scene *scene, daybake_error *err);
 daybake_status daybake_scene_load(daybake_scene *scene, const char *path, daybake_error *err);
 /* One "section.key=value" override (relative paths resolve against the current folder). */
 daybake_status daybake_scene_set(daybake_scene *scene, const char *assignment, daybake_error *err);
+/* 1 when the preset or an override gave section.key (0 for defaults and unknown keys). */
+int daybake_scene_key_given(const daybake_scene *scene, const char *section, const char *key);
 /* Cross-key checks (e.g. step and frames both set). */
 daybake_status daybake_scene_validate(const daybake_scene *scene, daybake_error *err);
 /* The scene as a JSON object (for the manifest), malloc'ed; NULL on allocation failure. */

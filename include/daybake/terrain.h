@@ -53,6 +53,8 @@ typedef struct daybake_terrain_options {
                             sample (i + width, j) would equal (i, j) up to rounding: for
                             terrain.edge = wrap.
                             0 (default) = not periodic; its bytes are those of earlier versions */
+  int band;              /* files: the band (channel) to read, 1-based; 0 means 1. Bands other
+                            than 1 are read through GDAL */
 } daybake_terrain_options;
 
 /* Fills defaults: cell_size 30, cell_size_y 0, height_scale 1, height_offset 0, no nodata, FILL,
@@ -66,6 +68,42 @@ void daybake_terrain_options_default(daybake_terrain_options *opt);
  * call, the channel in its own type besides the 4 bytes per sample of the result. */
 daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_options *opt,
                                       daybake_heightmap *out, daybake_error *err);
+
+/* What a raster file says about where it lies (read through GDAL, gdal_heightmap.c). Values a
+ * file does not declare are 0 / NAN / "" as noted. */
+typedef struct daybake_georef {
+  char reader[8];            /* "gdal" or "oiio": the library daybake_heightmap_load reads the
+                                samples with (the rule is in the README's Terrain section) */
+  char driver[32];           /* GDAL's driver ("GTiff", "VRT", "SRTMHGT", "AAIGrid"); "" when
+                                GDAL cannot open the file */
+  int band, bands;           /* the band asked for and the number the file has */
+  int width, height;
+  int has_transform;         /* 1: the file has a geotransform (north-up, not rotated) */
+  double transform[6];       /* GDAL's geotransform: x = t0 + col*t1, y = t3 + row*t5 */
+  char *crs_wkt;             /* malloc'd WKT of the CRS, NULL when the file has none */
+  char crs_name[128];        /* e.g. "WGS 84 / UTM zone 32N" */
+  int geographic;            /* 1: the CRS is geographic (cells in degrees) */
+  double dx_m, dy_m;         /* cell size in metres (geographic: at the centre latitude, from the
+                                CRS's ellipsoid); 0 when unknown */
+  double latitude, longitude;/* WGS84 degrees of the map's centre; NAN without a CRS */
+  double north_offset_deg;   /* grid convergence at the centre: true azimuth of grid-up (the
+                                value terrain.north_offset takes); NAN without a CRS */
+  int has_nodata;
+  double nodata;             /* the band's NoData (stored units) */
+  double unit_m;             /* metres per height unit from the band's unit ("m" 1, "ft" 0.3048,
+                                "US survey foot" 1200/3937); 0 when the band declares none */
+  char unit[32];             /* the band's unit text as the file has it */
+  double band_scale, band_offset; /* the band's own scale/offset (1 and 0 unless declared) */
+  int has_band_scale;        /* 1: the band declares a scale or offset */
+  char note[256];            /* a caveat for the user (e.g. a geotransform without CRS); "" none */
+} daybake_georef;
+
+/* Opens `path` through GDAL (when it can) and fills `g` without reading samples; band 0 means 1.
+ * Errors name the file: a rotated or sheared geotransform, rows running south to north, a band
+ * out of range. A file GDAL cannot open is not an error here: g->reader is then "oiio" and the
+ * rest empty. Free with daybake_georef_free. */
+daybake_status daybake_heightmap_georef(const char *path, int band, daybake_georef *g, daybake_error *err);
+void daybake_georef_free(daybake_georef *g);
 
 /* Builds a heightmap from `stored` values (row-major, row 0 north) with the same scale/offset,
  * nodata and hole rules as a loaded file. For API users and tests. */

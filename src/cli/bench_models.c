@@ -110,6 +110,10 @@ int bench_models(int argc, char **argv) {
   if (s != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 2; }
 
   daybake_heightmap hm = {0};
+  scene_geo geo;
+  s = scene_resolve_georef(sc, sc, &geo, NULL, NULL, &err);
+  scene_geo_free(&geo);
+  if (s != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 2; }
   if ((s = scene_load_terrain(sc, &hm, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 1; }
   daybake_site site;
   scene_site(sc, &site);

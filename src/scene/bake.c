@@ -61,6 +61,7 @@ daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm
   to.nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
   /* A repeating surface needs a generated map that repeats too, or every tile border is a seam. */
   to.periodic = sc->terrain.edge == DAYBAKE_EDGE_WRAP;
+  to.band = sc->terrain.band;
   daybake_status s;
   if (sc->terrain.heightmap[0]) {
     s = daybake_heightmap_load(sc->terrain.heightmap, &to, hm, err);
@@ -276,6 +277,8 @@ typedef struct bake_state {
   daybake_sun_frame *frames;
   float *vis, *slope, *lm, *svf;
   int atlas_cols, atlas_rows;
+  daybake_scene *eff;              /* the scene with the values its heightmap file declares */
+  scene_geo geo;
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -288,6 +291,8 @@ static void bake_state_free(bake_state *st) {
   free(st->slope);
   free(st->lm);
   free(st->svf);
+  free(st->eff);
+  scene_geo_free(&st->geo);
 }
 
 static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m, const char *dir,
@@ -370,12 +375,12 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   return DAYBAKE_OK;
 }
 
-daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options *opt_in,
+daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   daybake_bake_options opt;
   if (opt_in) opt = *opt_in; else daybake_bake_options_default(&opt);
   if (result) memset(result, 0, sizeof *result);
-  daybake_status s = daybake_scene_validate(sc, err);
+  daybake_status s = daybake_scene_validate(scene_in, err);
   if (s != DAYBAKE_OK) return s;
 #ifdef _OPENMP
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
@@ -388,6 +393,10 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   char dir[DAYBAKE_PATH_MAX];
   char manifest_path[DAYBAKE_PATH_MAX * 2 + 32] = "";
   char warning[512];
+  /* From here on the scene is the one with the heightmap's declared values filled in. */
+  if (!(st.eff = db_alloc(1, sizeof *st.eff, err))) return DAYBAKE_E_NOMEM;
+  if ((s = scene_resolve_georef(scene_in, st.eff, &st.geo, opt.notice, opt.user, err)) != DAYBAKE_OK) goto fail;
+  const daybake_scene *sc = st.eff;
   if ((s = scene_sun_frames(sc, &st.frames, &nframes, warning, sizeof warning, err)) != DAYBAKE_OK) goto fail;
   if (warning[0]) notice(&opt, "warning: %s", warning);
   if (nframes < 1) { s = db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames"); goto fail; }
@@ -476,6 +485,7 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
                first, last, nframes, models.channels, daybake_method_name(sc->light.method));
       s = daybake_manifest_set(st.manifest, "frames_range", buf, err);
     }
+    if (s == DAYBAKE_OK && st.geo.json) s = daybake_manifest_set(st.manifest, "georef", st.geo.json, err);
     if (s == DAYBAKE_OK && st.atlas_cols > 0) {
       char buf[128];
       snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st.atlas_cols, st.atlas_rows);

@@ -4,6 +4,7 @@
 #define DAYBAKE_SCENE_BAKE_INTERNAL_H
 
 #include "daybake/scene.h"
+#include "daybake/terrain.h"
 
 /* light.curvature = auto switches curvature on when the target's drop across the map's diagonal,
  * d^2 / (2 R_eff), exceeds this fraction of the relief. */
@@ -15,6 +16,22 @@ typedef struct scene_models {
   double earth_radius_eff;      /* metres, R / (1 - k) */
   char refraction_why[256], curvature_why[256], soft_why[256], atmosphere_why[256], sky_why[256];
 } scene_models;
+
+/* The heightmap's georeferencing as the bake uses it: what the file declares, and the manifest's
+ * "georef" member (NULL for generated terrain). */
+typedef struct scene_geo {
+  daybake_georef g;
+  char *json;
+} scene_geo;
+
+/* `out` = `in` with the values a georeferenced heightmap declares for the keys `in` left unset
+ * (cell size, NoData, height scale/offset, latitude/longitude, north_offset = auto), each
+ * announced through `notice`; north_offset = auto becomes 0 without a CRS. Reads the file's header
+ * only. A heightmap with neither a cell size nor a geotransform is an error naming
+ * terrain.cell_size. out may be in. */
+daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out, scene_geo *geo,
+                                    void (*notice)(void *, const char *), void *user, daybake_error *err);
+void scene_geo_free(scene_geo *geo);
 
 daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm, daybake_error *err);
 void scene_site(const daybake_scene *sc, daybake_site *site);

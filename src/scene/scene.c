@@ -17,7 +17,7 @@
 
 typedef enum key_type {
   K_STR, K_PATH_PRESET, K_PATH_OUT, K_DOUBLE, K_INT, K_U64, K_BOOL, K_SWITCH, K_COLOR,
-  K_METHOD, K_EDGE, K_NORMALS, K_SUNMODE, K_SKY, K_NODATA, K_NODATA_MODE, K_DELTAT, K_I64
+  K_METHOD, K_EDGE, K_NORMALS, K_SUNMODE, K_SKY, K_NODATA, K_NODATA_MODE, K_NUM_AUTO, K_I64
 } key_type;
 
 typedef struct key_def {
@@ -31,22 +31,23 @@ typedef struct key_def {
 #define INF_ HUGE_VAL
 
 static const key_def keys[] = {
-  {{"terrain", "heightmap", "path", "", "", "heightmap image (PNG/TIFF/EXR, first channel); empty = generated terrain. Relative to the preset's folder"}, K_PATH_PRESET, F(terrain.heightmap), 0, 0},
+  {{"terrain", "heightmap", "path", "", "", "heightmap raster: any GDAL raster (GeoTIFF, COG, VRT, SRTM HGT, Esri ASCII grid, ...) or image (PNG/TIFF/EXR); empty = generated terrain. Relative to the preset's folder"}, K_PATH_PRESET, F(terrain.heightmap), 0, 0},
+  {{"terrain", "band", "int", "1", "", "band (channel) of the heightmap file to read; bands other than 1 are read through GDAL"}, K_INT, F(terrain.band), 1, 65535},
   {{"terrain", "size", "int", "512", "samples", "generated terrain: samples per side"}, K_INT, F(terrain.size), 1, 65536},
   {{"terrain", "seed", "int", "1", "", "generated terrain: noise seed"}, K_U64, F(terrain.seed), 0, 0},
-  {{"terrain", "cell_size", "number", "30", "m", "cell width (east-west)"}, K_DOUBLE, F(terrain.cell_size), 1e-6, 1e9},
-  {{"terrain", "cell_size_y", "number", "0", "m", "cell height (north-south); 0 = same as cell_size"}, K_DOUBLE, F(terrain.cell_size_y), 0, 1e9},
-  {{"terrain", "height_scale", "number", "1", "m per stored unit", "h = stored * height_scale + height_offset; for generated terrain (stored in [0,1]) the relief"}, K_DOUBLE, F(terrain.height_scale), -1e12, 1e12},
+  {{"terrain", "cell_size", "number", "30", "m", "cell width (east-west); a georeferenced file's own unless set; a file without georeferencing needs it (30 applies to generated terrain)"}, K_DOUBLE, F(terrain.cell_size), 1e-6, 1e9},
+  {{"terrain", "cell_size_y", "number", "0", "m", "cell height (north-south); 0 = same as cell_size (a georeferenced file's own unless set)"}, K_DOUBLE, F(terrain.cell_size_y), 0, 1e9},
+  {{"terrain", "height_scale", "number", "1", "m per stored unit", "h = stored * height_scale + height_offset; for generated terrain (stored in [0,1]) the relief; unless height_scale or height_offset is set, a file's band scale, offset and unit (ft, US survey foot) give them"}, K_DOUBLE, F(terrain.height_scale), -1e12, 1e12},
   {{"terrain", "height_offset", "number", "0", "m", "added after scaling"}, K_DOUBLE, F(terrain.height_offset), -1e12, 1e12},
   {{"terrain", "edge", "open|clamp|wrap", "open", "", "surface outside the map: absent, edge value continued, or the map repeated (generated terrain is then made to tile)"}, K_EDGE, F(terrain.edge), 0, 0},
-  {{"terrain", "nodata", "number|none", "none", "stored units", "stored value that marks missing samples (e.g. -32768 for SRTM); NaN and Inf always do"}, K_NODATA, 0, 0, 0, 0},
+  {{"terrain", "nodata", "number|none", "none", "stored units", "stored value that marks missing samples (e.g. -32768 for SRTM); NaN and Inf always do; unless set, the band's NoData"}, K_NODATA, 0, 0, 0, 0},
   {{"terrain", "nodata_mode", "fill|hole", "fill", "", "missing samples are filled from their neighbours, or kept as holes (cast no shadow, bake as 0)"}, K_NODATA_MODE, F(terrain.nodata_hole), 0, 0},
-  {{"terrain", "north_offset", "number", "0", "degrees", "clockwise angle from grid-up to true north; subtracted from the sun azimuth"}, K_DOUBLE, F(terrain.north_offset), -360, 360},
+  {{"terrain", "north_offset", "number|auto", "auto", "degrees", "true azimuth of grid-up (clockwise from true north; UTM west of the central meridian: negative); subtracted from the sun azimuth; auto = the file's grid convergence at the map centre, 0 without a CRS"}, K_NUM_AUTO, F(terrain.north_offset), -360, 360},
   {{"terrain", "normals", "central|horn", "central", "", "gradient for the slope term: central differences or Horn's 3x3 (gdaldem -alg Horn)"}, K_NORMALS, F(terrain.normals), 0, 0},
 
   {{"sun", "mode", "astronomical|keyframes", "astronomical", "", "sun from NREL SPA for a place and date, or from sun.keyframes"}, K_SUNMODE, F(sun.mode), 0, 0},
-  {{"sun", "latitude", "number", "45", "degrees", "north positive"}, K_DOUBLE, F(sun.latitude), -90, 90},
-  {{"sun", "longitude", "number", "0", "degrees", "east positive"}, K_DOUBLE, F(sun.longitude), -180, 180},
+  {{"sun", "latitude", "number", "45", "degrees", "north positive; unless set, a georeferenced heightmap's centre"}, K_DOUBLE, F(sun.latitude), -90, 90},
+  {{"sun", "longitude", "number", "0", "degrees", "east positive; unless set, a georeferenced heightmap's centre"}, K_DOUBLE, F(sun.longitude), -180, 180},
   {{"sun", "site_elevation", "number", "0", "m", "site height above sea level (parallax, air mass)"}, K_DOUBLE, F(sun.site_elevation), -1000, 1e5},
   {{"sun", "timezone", "zone", "UTC", "", "IANA name (Europe/Paris, daylight saving applied) or fixed offset (+02:00)"}, K_STR, F(sun.timezone), 0, 0},
   {{"sun", "date", "YYYY-MM-DD", "2026-06-21", "", "local date of the day to bake (years -2000..6000)"}, K_STR, F(sun.date), 0, 0},
@@ -56,7 +57,7 @@ static const key_def keys[] = {
   {{"sun", "frames", "int", "0", "", "number of frames evenly spaced from start to end inclusive (overrides step)"}, K_INT, F(sun.frames), 0, 100000},
   {{"sun", "pressure", "number", "1013.25", "hPa", "annual mean pressure, for refraction"}, K_DOUBLE, F(sun.pressure), 1, 2000},
   {{"sun", "temperature", "number", "15", "C", "annual mean temperature, for refraction"}, K_DOUBLE, F(sun.temperature), -100, 100},
-  {{"sun", "delta_t", "number|auto", "auto", "s", "TT - UT1; auto = Espenak & Meeus model"}, K_DELTAT, F(sun.delta_t), -1e6, 1e6},
+  {{"sun", "delta_t", "number|auto", "auto", "s", "TT - UT1; auto = Espenak & Meeus model"}, K_NUM_AUTO, F(sun.delta_t), -1e6, 1e6},
   {{"sun", "refraction", "auto|true|false", "auto", "", "atmospheric refraction of the sun's elevation; auto = on for astronomical, off for keyframes"}, K_SWITCH, F(sun.refraction), 0, 0},
   {{"sun", "keyframes", "list", "", "", "keyframes mode: \"HH:MM AZIMUTH ELEVATION; ...\" (local times, degrees), interpolated on the sphere"}, K_STR, F(sun.keyframes), 0, 0},
 
@@ -90,9 +91,12 @@ static const key_def keys[] = {
   {{"output", "mipmaps", "bool", "false", "", "KTX2: full mip chain"}, K_BOOL, F(output.mipmaps), 0, 0},
   {{"output", "texture_colorspace", "colorspace", "", "", "OCIO space of texture arrays; empty = srgb_texture for RGBA8 sRGB and the atlas, lin_rec709 for R8, half formats and the EXR stack"}, K_STR, F(output.texture_colorspace), 0, 0},
   {{"output", "ocio_config", "path", "", "", "OCIO config; $OCIO wins; empty = the shipped presets/ocio/config.ocio"}, K_PATH_PRESET, F(output.ocio_config), 0, 0},
+  {{"output", "sun_hours", "file", "", "", "GeoTIFF (Float32) of hours of direct sun per sample over the baked span, relative to dir; empty = none"}, K_STR, F(output.sun_hours), 0, 0},
+  {{"output", "irradiation", "file", "", "", "GeoTIFF (Float32) of the span's clear-sky direct irradiation on the slope, Wh/m^2, relative to dir; empty = none"}, K_STR, F(output.irradiation), 0, 0},
 };
 
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+_Static_assert(sizeof keys / sizeof keys[0] <= 128, "daybake_scene.given holds 128 keys");
 
 const daybake_scene_key *daybake_scene_keys(int *count) {
   static daybake_scene_key pub[sizeof keys / sizeof keys[0]];
@@ -161,6 +165,8 @@ static daybake_status set_key(daybake_scene *sc, const key_def *k, const char *v
   if (n >= 2 && value[0] == '"' && value[n - 1] == '"') { memmove(value, value + 1, n - 2); value[n - 2] = 0; }
   char *field = (char *)sc + k->offset;
   const char *sec = k->pub.section, *key = k->pub.key;
+  int ki = (int)(k - keys);
+  sc->given[ki / 64] |= (uint64_t)1 << (ki % 64); /* a failed set leaves the scene unusable anyway */
 #define BAD(what) db_fail(err, DAYBAKE_E_INVALID, "%s.%s: '%s' is not %s", sec, key, value, what)
   switch (k->type) {
   case K_STR:
@@ -266,10 +272,10 @@ static daybake_status set_key(daybake_scene *sc, const key_def *k, const char *v
     sc->terrain.nodata = d;
     return DAYBAKE_OK;
   }
-  case K_DELTAT: {
+  case K_NUM_AUTO: {
     if (!strcmp(value, "auto")) { *(double *)field = NAN; return DAYBAKE_OK; }
     double d;
-    if (parse_number(value, &d) != 0) return BAD("a number of seconds or auto");
+    if (parse_number(value, &d) != 0) return BAD("a number or auto");
     if (d < k->min || d > k->max)
       return db_fail(err, DAYBAKE_E_INVALID, "%s.%s: %s is outside [%g, %g]", sec, key, value, k->min, k->max);
     *(double *)field = d;
@@ -290,6 +296,14 @@ void daybake_scene_init(daybake_scene *sc) {
     daybake_status s = set_key(sc, k, d, NULL, NULL);
     (void)s; /* defaults are tested to parse (tests/scene/test_presets.c) */
   }
+  memset(sc->given, 0, sizeof sc->given);
+}
+
+int daybake_scene_key_given(const daybake_scene *sc, const char *section, const char *key) {
+  const key_def *k = find_key(section, key);
+  if (!k) return 0;
+  int ki = (int)(k - keys);
+  return (int)((sc->given[ki / 64] >> (ki % 64)) & 1);
 }
 
 typedef struct ini_ctx {
@@ -381,6 +395,7 @@ daybake_status daybake_scene_default(daybake_scene *sc, daybake_error *err) {
   daybake_scene_init(sc);
   daybake_status s = parse_ini_string(sc, daybake_default_scene_ini, "built-in default scene", NULL, err);
   strcpy(sc->name, "default");
+  memset(sc->given, 0, sizeof sc->given);
   return s;
 }
 
@@ -508,7 +523,7 @@ char *daybake_scene_to_json(const daybake_scene *sc) {
     case K_DOUBLE:
       db_buf_printf(&b, "%.17g", *(const double *)field);
       break;
-    case K_DELTAT:
+    case K_NUM_AUTO:
       if (isnan(*(const double *)field)) db_buf_puts(&b, "\"auto\"");
       else db_buf_printf(&b, "%.17g", *(const double *)field);
       break;

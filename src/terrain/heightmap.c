@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "core/internal.h"
+#include "terrain/gdal_heightmap.h"
 #include "terrain/oiio_heightmap.h"
 #include "terrain/terrain_internal.h"
 
@@ -202,7 +203,10 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   daybake_status st = terrain_resolve_options(opt, 0, &r, err);
   if (st != DAYBAKE_OK) return db_fail_prefix(err, "heightmap '%s': ", path);
   terrain_image img;
-  st = terrain_image_read_first_channel(path, &img, err);
+  int band = opt && opt->band > 0 ? opt->band : 1;
+  if (opt && opt->band < 0) return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d is not a band number (1, 2, ...)", opt->band);
+  st = terrain_gdal_should_read(path, band) ? terrain_gdal_read_band(path, band, &img, err)
+                                            : terrain_image_read_first_channel(path, &img, err);
   if (st != DAYBAKE_OK) return st;
   char what[4200];
   snprintf(what, sizeof what, "heightmap '%s'", path);

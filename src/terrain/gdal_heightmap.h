@@ -1,0 +1,17 @@
+/* The GDAL side of the terrain stage: reading one band of any raster GDAL opens, and the rule
+ * that decides whether GDAL or OpenImageIO reads a heightmap file. */
+#ifndef DAYBAKE_TERRAIN_GDAL_HEIGHTMAP_H
+#define DAYBAKE_TERRAIN_GDAL_HEIGHTMAP_H
+
+#include "daybake/terrain.h"
+#include "terrain/oiio_heightmap.h"
+
+/* 1 when GDAL should read `path` (band 0 = 1): GDAL opens it and it is georeferenced, or a band
+ * other than 1 is asked for, or OpenImageIO cannot open it (SRTM HGT, Esri ASCII grid, VRT). */
+int terrain_gdal_should_read(const char *path, int band);
+
+/* Reads band `band` (1-based) of `path` in its own sample type into img (as
+ * terrain_image_read_first_channel does for OpenImageIO). Errors name the file and band. */
+daybake_status terrain_gdal_read_band(const char *path, int band, terrain_image *img, daybake_error *err);
+
+#endif
