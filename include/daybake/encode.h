@@ -67,7 +67,17 @@ typedef struct daybake_sink_ops {
 } daybake_sink_ops;
 daybake_sink *daybake_sink_new(const daybake_sink_ops *ops, void *self, daybake_error *err);
 
-/* ---- Image sequence (OpenImageIO) ---- */
+/* Georeferencing an output raster carries (GeoTIFF: CRS, geotransform, NoData), the input
+ * heightmap's, so outputs overlay it in GIS tools. */
+typedef struct daybake_raster_geo {
+  const char *crs_wkt;       /* NULL: no CRS */
+  int has_transform;
+  double transform[6];       /* GDAL geotransform of the grid (pixel-is-area) */
+  int has_nodata;
+  double nodata;
+} daybake_raster_geo;
+
+/* ---- Image sequence (OpenImageIO; TIFF through GDAL) ---- */
 
 typedef struct daybake_image_options {
   const char *dir;           /* output folder; the pattern is relative to it */
@@ -77,6 +87,7 @@ typedef struct daybake_image_options {
   int bits;                  /* EXR: 16 (half, default) or 32 (float); PNG/TIFF: 8 (default) or 16 */
   const daybake_color_config *color; /* NULL: no conversion */
   const char *colorspace;    /* NULL: lin_rec709 for EXR, srgb_texture for PNG/TIFF */
+  const daybake_raster_geo *geo; /* NULL or the georeferencing TIFF frames carry (GeoTIFF) */
 } daybake_image_options;
 
 daybake_status daybake_sink_images_open(const daybake_image_options *opt, daybake_sink **out,

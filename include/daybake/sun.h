@@ -153,6 +153,16 @@ daybake_status daybake_sun_frames_keyframes(const char *keyframes, const daybake
 void daybake_sun_transmittance(double elevation_deg, double site_elevation_m, double turbidity,
                                double rgb[3]);
 
+/* Total solar irradiance at 1 AU (Kopp & Lean 2011), W/m^2. */
+#define DAYBAKE_SOLAR_CONSTANT_WM2 1361.0
+
+/* Clear-sky direct normal irradiance in W/m^2 at a UTC instant for a sun at `elevation_deg`
+ * (true): the solar constant scaled by the Earth-Sun distance (Astronomical Almanac) times the
+ * same model's absolute transmittance (not normalised), averaged over its three wavelengths as a
+ * broadband stand-in. 0 at or below the horizon. About 1000 W/m^2 at the zenith at sea level for
+ * turbidity 3. */
+double daybake_sun_direct_normal(double utc, double elevation_deg, double site_elevation_m, double turbidity);
+
 #ifdef __cplusplus
 }
 #endif

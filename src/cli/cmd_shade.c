@@ -15,17 +15,22 @@
 #include "daybake/daybake.h"
 #include "encode/oiio_image.h"
 #include "encode/quantize.h"
+#include "scene/bake_internal.h"
 #include "scene/lightmap.h"
 
 static void shade_usage(FILE *f) {
-  fputs("usage: daybake shade (--heightmap FILE --cell-size M | --size N [--seed S] [--cell-size M])\n"
+  fputs("usage: daybake shade (--heightmap FILE [--cell-size M] | --size N [--seed S] [--cell-size M])\n"
         "                     --azimuth DEG --elevation DEG --out FILE [options]\n"
         "\n"
         "Bakes one frame for one sun direction and writes it (PNG, TIFF or EXR by extension).\n"
         "\n"
-        "  --heightmap FILE        heightmap image (first channel)\n"
+        "  --heightmap FILE        heightmap raster (GDAL: GeoTIFF, COG, VRT, HGT, ...) or image; a\n"
+        "                          georeferenced file gives the cell size, NoData and height scale\n"
+        "                          of the options not given, and a .tif output its georeferencing\n"
+        "  --band N                band of the heightmap file (default 1)\n"
         "  --size N, --seed S      generated terrain instead (N x N samples; relief = --height-scale)\n"
-        "  --cell-size M           cell width in metres (east-west)\n"
+        "  --cell-size M           cell width in metres (east-west); required for a file without\n"
+        "                          georeferencing\n"
         "  --cell-size-y M         cell height in metres (north-south; default = --cell-size)\n"
         "  --height-scale S        metres per stored unit (default 1; generated terrain: 1000)\n"
         "  --height-offset O       metres added after scaling (default 0)\n"
@@ -53,10 +58,48 @@ static int ext_is(const char *path, const char *ext) {
   return dot && !strcasecmp(dot, ext);
 }
 
+static void shade_notice(void *user, const char *text) {
+  (void)user;
+  fprintf(stderr, "daybake: %s\n", text);
+}
+
+/* A heightmap file goes through a scene, so shade takes the file's georeferencing exactly as a
+ * bake does (the options given count as set keys). */
+static daybake_status shade_load_file(const char *path, int band, double cell, double cell_y, double scale, int has_offset,
+                                      double offset, int has_nodata, double nodata, int hole, daybake_edge edge,
+                                      daybake_heightmap *hm, scene_geo *geo, daybake_error *err) {
+  daybake_scene *sc = db_alloc(1, sizeof *sc, err);
+  if (!sc) return DAYBAKE_E_NOMEM;
+  daybake_scene_init(sc);
+  char set[DAYBAKE_PATH_MAX + 64];
+  daybake_status s = DAYBAKE_OK;
+#define SET(...) do { if (s == DAYBAKE_OK) { snprintf(set, sizeof set, __VA_ARGS__); s = daybake_scene_set(sc, set, err); } } while (0)
+  SET("terrain.heightmap=%s", path);
+  SET("terrain.band=%d", band);
+  /* shade's azimuth is on the grid already, and it has no place */
+  SET("terrain.north_offset=0");
+  SET("sun.latitude=0");
+  SET("sun.longitude=0");
+  SET("terrain.edge=%s", daybake_edge_name(edge));
+  SET("terrain.nodata_mode=%s", hole ? "hole" : "fill");
+  if (cell > 0) SET("terrain.cell_size=%.17g", cell);
+  if (cell_y > 0) SET("terrain.cell_size_y=%.17g", cell_y);
+  if (!isnan(scale)) SET("terrain.height_scale=%.17g", scale);
+  if (has_offset) SET("terrain.height_offset=%.17g", offset);
+  if (has_nodata) SET("terrain.nodata=%.17g", nodata);
+#undef SET
+  if (s == DAYBAKE_OK) s = scene_resolve_georef(sc, sc, geo, shade_notice, NULL, err);
+  if (s == DAYBAKE_OK) s = scene_load_terrain(sc, hm, err);
+  if (s != DAYBAKE_OK && !strncmp(err->message, "terrain.cell_size:", 18))
+    db_fail_prefix(err, "shade: --cell-size M is required: ");
+  free(sc);
+  return s;
+}
+
 int cmd_shade(int argc, char **argv) {
   const char *heightmap = NULL, *out = NULL, *layer = "lightmap";
   double cell = 0, cell_y = 0, scale = NAN, offset = 0, az = NAN, el = NAN, ambient = 0.2, nodata = 0;
-  int size = 0, has_nodata = 0, hole = 0, soft = 0, curvature = 0, bits = 0, threads = 0;
+  int size = 0, has_nodata = 0, hole = 0, soft = 0, curvature = 0, bits = 0, threads = 0, band = 1, has_offset = 0;
   unsigned long long seed = 1;
   daybake_method method = DAYBAKE_METHOD_SWEEPFAST;
   daybake_edge edge = DAYBAKE_EDGE_OPEN;
@@ -82,7 +125,8 @@ int cmd_shade(int argc, char **argv) {
     else if (!strcmp(a, "--cell-size")) bad = cli_parse_double(v, &cell) || !(cell > 0);
     else if (!strcmp(a, "--cell-size-y")) bad = cli_parse_double(v, &cell_y) || !(cell_y > 0);
     else if (!strcmp(a, "--height-scale")) bad = cli_parse_double(v, &scale) || scale == 0;
-    else if (!strcmp(a, "--height-offset")) bad = cli_parse_double(v, &offset);
+    else if (!strcmp(a, "--height-offset")) { bad = cli_parse_double(v, &offset); has_offset = 1; }
+    else if (!strcmp(a, "--band")) bad = cli_parse_int(v, &band) || band < 1 || band > 65535;
     else if (!strcmp(a, "--nodata")) { bad = cli_parse_double(v, &nodata); has_nodata = 1; }
     else if (!strcmp(a, "--nodata-mode")) { hole = !strcmp(v, "hole"); bad = !hole && strcmp(v, "fill"); }
     else if (!strcmp(a, "--azimuth")) bad = cli_parse_double(v, &az);
@@ -103,7 +147,6 @@ int cmd_shade(int argc, char **argv) {
   if (!out) { cli_error("shade: --out FILE is required"); return 2; }
   if (!heightmap && size == 0) { cli_error("shade: give --heightmap FILE (with --cell-size) or --size N"); return 2; }
   if (heightmap && size) { cli_error("shade: give --heightmap or --size, not both"); return 2; }
-  if (heightmap && cell == 0) { cli_error("shade: --cell-size M is required with --heightmap"); return 2; }
   if (isnan(az) || isnan(el)) { cli_error("shade: --azimuth and --elevation are required"); return 2; }
   int exr = ext_is(out, ".exr");
   if (!exr && !ext_is(out, ".png") && !ext_is(out, ".tif") && !ext_is(out, ".tiff")) {
@@ -129,9 +172,14 @@ int cmd_shade(int argc, char **argv) {
   to.nodata_mode = hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
   to.periodic = edge == DAYBAKE_EDGE_WRAP; /* generated terrain tiles when the surface repeats */
   daybake_heightmap hm = {0};
-  daybake_status s = heightmap ? daybake_heightmap_load(heightmap, &to, &hm, &err)
+  scene_geo geo = {0};
+  daybake_raster_geo out_geo;
+  const daybake_raster_geo *geo_out = NULL;
+  daybake_status s = heightmap ? shade_load_file(heightmap, band, cell, cell_y, scale, has_offset, offset, has_nodata, nodata,
+                                                 hole, edge, &hm, &geo, &err)
                                : daybake_heightmap_generate(size, size, seed, &to, &hm, &err);
-  if (s != DAYBAKE_OK) { cli_error("%s", err.message); return 2; }
+  if (s != DAYBAKE_OK) { cli_error("%s", err.message); scene_geo_free(&geo); return 2; }
+  if (heightmap) geo_out = scene_raster_geo(&geo, &hm, hole, &out_geo);
 
   size_t n = (size_t)hm.width * (size_t)hm.height;
   float *vis = db_alloc(n, sizeof(float), &err);
@@ -187,11 +235,13 @@ int cmd_shade(int argc, char **argv) {
   };
   im.attrs = attrs;
   im.nattrs = 4;
+  im.geo = geo_out;
   if ((s = db_mkdir_parents(out, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); goto done; }
   s = db_image_write_atomic(out, &im, 1, exr ? "zip" : NULL, NULL, NULL, &err);
   if (s != DAYBAKE_OK) cli_error("%s", err.message);
 
 done:
+  scene_geo_free(&geo);
   daybake_tracer_destroy(tracer);
   daybake_heightmap_free(&hm);
   free(vis);

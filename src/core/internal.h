@@ -29,6 +29,8 @@ void db_error_clear(daybake_error *err);
 /* malloc/calloc of count*size with overflow check; NULL + err filled on failure. */
 void *db_alloc(size_t count, size_t size, daybake_error *err);
 void *db_calloc(size_t count, size_t size, daybake_error *err);
+/* A malloc'ed copy of s; NULL + err filled on failure. */
+char *db_strdup(const char *s, daybake_error *err);
 
 /* Degrees <-> radians in double. */
 #define DB_PI 3.14159265358979323846

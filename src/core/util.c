@@ -12,6 +12,13 @@
 
 #include "core/internal.h"
 
+char *db_strdup(const char *s, daybake_error *err) {
+  size_t n = strlen(s) + 1;
+  char *p = db_alloc(n, 1, err);
+  if (p) memcpy(p, s, n);
+  return p;
+}
+
 void *db_alloc(size_t count, size_t size, daybake_error *err) {
   if (size && count > SIZE_MAX / size) {
     db_fail(err, DAYBAKE_E_NOMEM, "allocation of %zu x %zu bytes overflows", count, size);

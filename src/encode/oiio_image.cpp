@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <strings.h>
 #include <exception>
 #include <memory>
 #include <string>
@@ -188,6 +189,9 @@ daybake_status db_image_write(const char *format_path, const char *write_path, c
                               int count, const char *compression, db_image_loader loader,
                               void *loader_ctx, daybake_error *err) {
   if (count < 1) return fail(err, DAYBAKE_E_INTERNAL, std::string(write_path) + ": no subimages to write");
+  const char *dot = std::strrchr(format_path, '.');
+  if (count == 1 && dot && (!strcasecmp(dot, ".tif") || !strcasecmp(dot, ".tiff")))
+    return db_gdal_write_tiff(write_path, images, err);
   try {
     return write_images(format_path, write_path, images, count, compression, loader, loader_ctx, err);
   } catch (const std::exception &e) {

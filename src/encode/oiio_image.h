@@ -5,6 +5,7 @@
 #define DAYBAKE_ENCODE_OIIO_IMAGE_H
 
 #include <stddef.h>
+#include "daybake/encode.h"
 #include "daybake/error.h"
 
 #ifdef __cplusplus
@@ -33,6 +34,7 @@ typedef struct db_image {
   const char *name;            /* subimage name (EXR part name) or NULL */
   const db_image_attr *attrs;
   int nattrs;
+  const daybake_raster_geo *geo; /* NULL or georeferencing (written for TIFF, through GDAL) */
 } db_image;
 
 /* Supplies the pixels of subimage i when db_image.pixels is NULL (multi-subimage files whose
@@ -41,7 +43,8 @@ typedef const void *(*db_image_loader)(void *ctx, int i, daybake_error *err);
 
 /* Writes `count` subimages (count > 1 needs a format that holds several, i.e. EXR) to
  * `write_path`, choosing the format from `format_path`'s extension, so a temporary name can be
- * written and renamed. `compression`: NULL or e.g. "zip". */
+ * written and renamed. `compression`: NULL or e.g. "zip". A single TIFF goes through GDAL
+ * (db_gdal_write_tiff), the only writer here that stores GeoTIFF keys and arbitrary metadata. */
 daybake_status db_image_write(const char *format_path, const char *write_path, const db_image *images,
                               int count, const char *compression, db_image_loader loader,
                               void *loader_ctx, daybake_error *err);
@@ -57,6 +60,11 @@ typedef int (*db_image_visitor)(void *ctx, int subimage, const db_image *image);
 
 /* Reads every subimage of `path` in its stored type and hands it to `visit`. */
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err);
+
+/* One image as a (Geo)TIFF through GDAL's GTiff driver: deflate-compressed pixels in their type,
+ * the attrs as GDAL metadata items (TIFFTAG_GDAL_METADATA, ':' in names as '_', since GDAL
+ * reads ':' as a separator; "Software" and "DateTime" as the TIFF tags), im->geo's CRS, geotransform and NoData as GeoTIFF keys. */
+daybake_status db_gdal_write_tiff(const char *write_path, const db_image *im, daybake_error *err);
 
 /* 1 when OpenImageIO can write files with this name's extension. */
 int db_image_format_supported(const char *path);

@@ -20,6 +20,8 @@ typedef struct sink_images {
   db_sink_color color;
   void *stored;          /* the current frame in its stored type */
   size_t stored_bytes;
+  daybake_raster_geo geo; /* crs_wkt owned (strdup'd) */
+  int has_geo;
 } sink_images;
 
 /* Accepts exactly one integer conversion (%d or %i with optional flags "-+ 0#" and a width);
@@ -89,7 +91,7 @@ static daybake_status sink_images_add_frame(void *self, const daybake_frame *fra
 
   db_image_attr attrs[DB_FRAME_ATTRS];
   db_image im = {.width = frame->width, .height = frame->height, .channels = frame->channels,
-                 .type = s->type, .pixels = s->stored, .attrs = attrs};
+                 .type = s->type, .pixels = s->stored, .attrs = attrs, .geo = s->has_geo ? &s->geo : NULL};
   im.nattrs = db_frame_attrs(&frame->info, s->color.space, attrs);
   st = db_image_write_atomic(path, &im, 1, s->format == FORMAT_EXR ? "zip" : NULL, NULL, NULL, err);
   if (st != DAYBAKE_OK) return st;
@@ -109,6 +111,7 @@ static void sink_images_destroy(void *self) {
   sink_images *s = self;
   db_sink_color_close(&s->color);
   free(s->stored);
+  free((char *)s->geo.crs_wkt);
   free(s);
 }
 
@@ -159,6 +162,15 @@ daybake_status daybake_sink_images_open(const daybake_image_options *opt, daybak
   strcpy(s->pattern, opt->pattern);
   s->format = format;
   s->type = type;
+  if (opt->geo && format == FORMAT_TIFF) {
+    s->geo = *opt->geo;
+    s->geo.crs_wkt = NULL;
+    s->has_geo = 1;
+    if (opt->geo->crs_wkt && !(s->geo.crs_wkt = db_strdup(opt->geo->crs_wkt, err))) {
+      sink_images_destroy(s);
+      return DAYBAKE_E_NOMEM;
+    }
+  }
   if ((st = db_sink_color_open(&s->color, opt->color, opt->colorspace, default_space, "images", err)) != DAYBAKE_OK ||
       (dir[0] && (st = db_mkdir_p(dir, err)) != DAYBAKE_OK)) {
     sink_images_destroy(s);

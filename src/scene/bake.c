@@ -22,6 +22,7 @@
 #include "daybake/video.h"
 #include "scene/bake_internal.h"
 #include "scene/lightmap.h"
+#include "scene/sun_hours.h"
 
 #define EARTH_RADIUS_M 6371008.8
 #define MAX_SINKS 8
@@ -279,6 +280,8 @@ typedef struct bake_state {
   int atlas_cols, atlas_rows;
   daybake_scene *eff;              /* the scene with the values its heightmap file declares */
   scene_geo geo;
+  sun_hours *sunh;                 /* output.sun_hours / output.irradiation; NULL when neither */
+  char sunh_json[2 * DAYBAKE_PATH_MAX + 64];
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -293,6 +296,28 @@ static void bake_state_free(bake_state *st) {
   free(st->svf);
   free(st->eff);
   scene_geo_free(&st->geo);
+  sun_hours_free(st->sunh);
+}
+
+/* The sun-hours maps are written once, at the end of the span; nothing is on disk before. */
+static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, const char *suffix, bake_state *st,
+                                     daybake_error *err) {
+  const char *keys[2] = {"output.sun_hours", "output.irradiation"};
+  const char *names[2] = {sc->output.sun_hours, sc->output.irradiation};
+  char paths[2][DAYBAKE_PATH_MAX * 2], rel[2][DAYBAKE_PATH_MAX];
+  if (!names[0][0] && !names[1][0]) return DAYBAKE_OK;
+  for (int i = 0; i < 2; i++) {
+    rel[i][0] = paths[i][0] = 0;
+    if (!names[i][0]) continue;
+    if (!ends_with(names[i], ".tif") && !ends_with(names[i], ".tiff"))
+      return db_fail(err, DAYBAKE_E_INVALID, "%s: '%s' must end in .tif or .tiff (a GeoTIFF)", keys[i], names[i]);
+    range_name(rel[i], sizeof rel[i], names[i], suffix);
+    daybake_status s = join_out(paths[i], sizeof paths[i], dir, rel[i], err);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, "%s: ", keys[i]);
+  }
+  snprintf(st->sunh_json, sizeof st->sunh_json, "{\"hours\": \"%s\", \"irradiation\": \"%s\"}", rel[0], rel[1]);
+  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm.width, st->hm.height,
+                        &st->sunh, err);
 }
 
 static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m, const char *dir,
@@ -306,6 +331,8 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.bits = sc->output.image_bits;
     io.color = st->color;
     io.colorspace = nonempty(sc->output.image_colorspace);
+    daybake_raster_geo geo;
+    io.geo = scene_raster_geo(&st->geo, &st->hm, sc->terrain.nodata_hole, &geo);
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
     st->sinks[st->nsinks++] = st->images;
   }
@@ -372,7 +399,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     if (s != DAYBAKE_OK) return db_fail_prefix(err, "output.texture_array: ");
     st->sinks[st->nsinks++] = k;
   }
-  return DAYBAKE_OK;
+  return open_sun_hours(sc, dir, suffix, st, err);
 }
 
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
@@ -524,6 +551,9 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       /* Grey lightmaps compose in place over the slope term: one buffer less per sample. */
       float *slope = models.channels == 1 ? st.lm : st.slope;
       if ((s = daybake_slope(&st.hm, sc->terrain.normals, sc->terrain.edge, az, el, slope, err)) != DAYBAKE_OK) goto fail_output;
+      if (st.sunh)
+        sun_hours_add(st.sunh, st.vis, slope, sun_hours_frame_weight(st.frames, nframes, i),
+                      daybake_sun_direct_normal(f->utc, f->pos.elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity));
       lightmap_compose(&light, st.vis, slope, st.svf, st.hm.holes ? st.hm.h : NULL, n, st.lm);
     } else {
       lightmap_compose(&light, NULL, NULL, st.svf, st.hm.holes ? st.hm.h : NULL, n, st.lm);
@@ -562,6 +592,14 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       db_fail_prefix(err, "%s: ", daybake_sink_name(st.sinks[k]));
       goto fail_output;
     }
+  }
+  if (st.sunh) {
+    daybake_raster_geo geo;
+    char span[128];
+    snprintf(span, sizeof span, "%s .. %s (%d frames)", st.frames[first].utc_text, st.frames[last].utc_text, count);
+    if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) != DAYBAKE_OK ||
+        (s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err)) != DAYBAKE_OK)
+      goto fail_output;
   }
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;

@@ -4,6 +4,7 @@
 #define DAYBAKE_SCENE_BAKE_INTERNAL_H
 
 #include "daybake/scene.h"
+#include "daybake/encode.h"
 #include "daybake/terrain.h"
 
 /* light.curvature = auto switches curvature on when the target's drop across the map's diagonal,
@@ -32,6 +33,10 @@ typedef struct scene_geo {
 daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out, scene_geo *geo,
                                     void (*notice)(void *, const char *), void *user, daybake_error *err);
 void scene_geo_free(scene_geo *geo);
+/* The georeferencing outputs carry (the heightmap's CRS and geotransform; NoData 0 when holes are
+ * kept), in *out; NULL when the heightmap has none. */
+const daybake_raster_geo *scene_raster_geo(const scene_geo *geo, const daybake_heightmap *hm, int holes_kept,
+                                           daybake_raster_geo *out);
 
 daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm, daybake_error *err);
 void scene_site(const daybake_scene *sc, daybake_site *site);

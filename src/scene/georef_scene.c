@@ -32,15 +32,16 @@ static void take(taken *t, const char *key, double value, const char *fmt, ...) 
   t->notice(t->user, line);
 }
 
-static void say(taken *t, const char *fmt, ...) DB_PRINTF(2, 3);
-static void say(taken *t, const char *fmt, ...) {
+/* Warnings start with "warning:", which the CLI prints even when --quiet. */
+static void warn(taken *t, const char *fmt, ...) DB_PRINTF(2, 3);
+static void warn(taken *t, const char *fmt, ...) {
   if (!t->notice) return;
   char what[900], line[1400];
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(what, sizeof what, fmt, ap);
   va_end(ap);
-  snprintf(line, sizeof line, "heightmap '%s': %s", t->path, what);
+  snprintf(line, sizeof line, "warning: heightmap '%s': %s", t->path, what);
   t->notice(t->user, line);
 }
 
@@ -67,7 +68,7 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
 #define GIVEN(sec, key) daybake_scene_key_given(in, sec, key)
   taken t = {{0}, 0, notice, user, path};
 
-  if (g->note[0]) say(&t, "warning: %s", g->note);
+  if (g->note[0]) warn(&t, "%s", g->note);
   if (!GIVEN("terrain", "cell_size")) {
     if (!(g->dx_m > 0))
       return db_fail(err, DAYBAKE_E_INVALID,
@@ -95,10 +96,12 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
     take(&t, "nodata", g->nodata, "%.17g (the band's NoData)", g->nodata);
   }
   if (!GIVEN("terrain", "height_scale") && !GIVEN("terrain", "height_offset")) {
+    /* Unset means the file's (1 and 0 when it declares nothing), never a scale meant for
+     * generated terrain such as the built-in scene's relief. */
     double u = g->unit_m > 0 ? g->unit_m : 1.0;
+    out->terrain.height_scale = g->band_scale * u;
+    out->terrain.height_offset = g->band_offset * u;
     if (g->has_band_scale || u != 1.0) {
-      out->terrain.height_scale = g->band_scale * u;
-      out->terrain.height_offset = g->band_offset * u;
       take(&t, "height_scale", out->terrain.height_scale, "%.12g m per stored unit (band scale %.12g%s%s)",
            out->terrain.height_scale, g->band_scale, g->unit[0] ? ", unit " : "", g->unit);
       take(&t, "height_offset", out->terrain.height_offset, "%.12g m (band offset %.12g)", out->terrain.height_offset,
@@ -106,7 +109,7 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
     }
     if (g->unit[0] && g->unit_m > 0) db_buf_printf(&t.json, ", \"vertical_unit\": \"%s\"", g->unit_m == 1 ? "m" : g->unit);
     if (g->unit[0] && !(g->unit_m > 0))
-      say(&t, "warning: its height unit '%s' is not one daybake knows (m, ft, US survey foot, ...): heights are taken as "
+      warn(&t, "its height unit '%s' is not one daybake knows (m, ft, US survey foot, ...): heights are taken as "
               "metres; set terrain.height_scale", g->unit);
   }
   if (in->sun.mode == DAYBAKE_SUN_ASTRONOMICAL && !isnan(g->latitude)) {
@@ -155,4 +158,18 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
   }
   geo->json = j.data;
   return DAYBAKE_OK;
+}
+
+const daybake_raster_geo *scene_raster_geo(const scene_geo *geo, const daybake_heightmap *hm, int holes_kept,
+                                           daybake_raster_geo *out) {
+  memset(out, 0, sizeof *out);
+  if (!geo->g.has_transform && !geo->g.crs_wkt) return NULL;
+  out->crs_wkt = geo->g.crs_wkt;
+  out->has_transform = geo->g.has_transform;
+  memcpy(out->transform, geo->g.transform, sizeof out->transform);
+  /* Holes bake as 0, so 0 is the outputs' NoData when holes are kept (as in gdaldem's outputs);
+   * filled maps have a value everywhere and declare none. */
+  out->has_nodata = holes_kept && hm->holes > 0;
+  out->nodata = 0;
+  return out;
 }

@@ -52,3 +52,24 @@ void daybake_sun_transmittance(double elevation_deg, double site_elevation_m, do
     rgb[c] = t / t_ref;
   }
 }
+
+/* Earth-Sun distance in AU from the Astronomical Almanac's low-precision formula (accurate to
+ * about 0.0003 AU): r = 1.00014 - 0.01671 cos g - 0.00014 cos 2g, with the mean anomaly
+ * g = 357.529 + 0.98560028 n degrees, n days from J2000.0 (2000-01-01T12:00Z, Unix 946728000). */
+static double earth_sun_au(double utc) {
+  double n = (utc - 946728000.0) / 86400.0;
+  double g = db_rad(357.529 + 0.98560028 * n);
+  return 1.00014 - 0.01671 * cos(g) - 0.00014 * cos(2 * g);
+}
+
+double daybake_sun_direct_normal(double utc, double elevation_deg, double site_elevation_m, double turbidity) {
+  if (!(elevation_deg > 0.0) || !isfinite(turbidity)) return 0.0;
+  if (elevation_deg > 90.0) elevation_deg = 90.0;
+  double m = air_mass_kasten_young(elevation_deg);
+  double p_ratio = isfinite(site_elevation_m) ? exp(-site_elevation_m / 8434.5) : 1.0;
+  double t = 0.0;
+  for (int c = 0; c < 3; c++)
+    t += exp(-m * (p_ratio * rayleigh_tau(CHANNEL_UM[c]) + aerosol_tau(CHANNEL_UM[c], turbidity))) / 3.0;
+  double r = earth_sun_au(utc);
+  return DAYBAKE_SOLAR_CONSTANT_WM2 / (r * r) * t;
+}

@@ -4,7 +4,6 @@
  * Sources: GDAL's raster data model (geotransform, pixel-is-area), the OGR spatial reference C
  * API (OCTNewCoordinateTransformation with traditional GIS axis order); radii of curvature of the
  * ellipsoid for metres per degree (M = a(1-e^2)/W^3, N = a/W, W = sqrt(1 - e^2 sin^2 phi)). */
-#define _POSIX_C_SOURCE 200809L /* strdup, M_PI under -std=c11 */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -108,7 +107,7 @@ static daybake_status locate(OGRSpatialReferenceH srs_in, double cx, double cy, 
   if (y > 89.9) { de = -de; dn = -dn; }
   /* Angle clockwise from grid-up to true north is atan2(de, dn); grid-up's true azimuth is its
    * negative, the quantity terrain.north_offset holds. */
-  g->north_offset_deg = -atan2(de, dn) * 180.0 / M_PI;
+  g->north_offset_deg = -atan2(de, dn) * 180.0 / DB_PI;
   if (g->north_offset_deg == 0.0) g->north_offset_deg = 0.0; /* no -0 in notices */
 done:
   if (to) OCTDestroyCoordinateTransformation(to);
@@ -164,8 +163,7 @@ static daybake_status read_georef(GDALDatasetH ds, const char *path, int band, d
   if (srs) {
     const char *wkt = GDALGetProjectionRef(ds);
     if (wkt && *wkt) {
-      g->crs_wkt = strdup(wkt);
-      if (!g->crs_wkt) return db_fail(err, DAYBAKE_E_NOMEM, "terrain: heightmap '%s': out of memory", path);
+      if (!(g->crs_wkt = db_strdup(wkt, err))) return db_fail_prefix(err, "terrain: heightmap '%s': ", path);
     }
     const char *name = OSRGetName(srs);
     snprintf(g->crs_name, sizeof g->crs_name, "%s", name ? name : "unnamed CRS");
@@ -212,6 +210,7 @@ daybake_status daybake_heightmap_georef(const char *path, int band, daybake_geor
   if (!g) return db_fail(err, DAYBAKE_E_INVALID, "terrain: no georef to fill for '%s'", path ? path : "(null)");
   memset(g, 0, sizeof *g);
   g->latitude = g->longitude = g->north_offset_deg = NAN;
+  g->band_scale = 1;
   snprintf(g->reader, sizeof g->reader, "oiio");
   if (!path || !*path) return db_fail(err, DAYBAKE_E_INVALID, "terrain: heightmap path is empty");
   if (band == 0) band = 1;

@@ -1,0 +1,122 @@
+/* Sun-hours and clear-sky direct irradiation maps of the baked span (what WhiteboxTools'
+ * TimeInDaylight and the beam component of GRASS r.sun give), from the bake's own frames:
+ * visibility (cast shadows, soft when the bake is) times the time each frame stands for, where the
+ * sample faces the sun. Sums are fixed-point integers, so they do not depend on frame order. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <threads.h>
+
+#include "core/internal.h"
+#include "encode/oiio_image.h"
+#include "scene/sun_hours.h"
+
+#define HOURS_UNIT (1.0 / 65536.0)      /* seconds per integer step */
+#define ENERGY_UNIT (1.0 / 1048576.0)   /* Wh/m^2 per integer step */
+
+struct sun_hours {
+  char *hours_path, *irradiation_path;
+  int width, height;
+  int64_t *seconds, *energy;          /* fixed point; NULL when that map is not kept */
+  mtx_t lock;
+};
+
+daybake_status sun_hours_open(const char *hours_path, const char *irradiation_path, int width, int height,
+                              sun_hours **out, daybake_error *err) {
+  *out = NULL;
+  sun_hours *s = db_calloc(1, sizeof *s, err);
+  if (!s) return DAYBAKE_E_NOMEM;
+  size_t n = (size_t)width * (size_t)height;
+  s->width = width;
+  s->height = height;
+  if (mtx_init(&s->lock, mtx_plain) != thrd_success) {
+    free(s);
+    return db_fail(err, DAYBAKE_E_INTERNAL, "sun hours: cannot create a lock");
+  }
+  int ok = 1;
+  if (hours_path) ok = (s->hours_path = db_strdup(hours_path, err)) && (s->seconds = db_calloc(n, sizeof(int64_t), err));
+  if (ok && irradiation_path)
+    ok = (s->irradiation_path = db_strdup(irradiation_path, err)) && (s->energy = db_calloc(n, sizeof(int64_t), err));
+  if (!ok) {
+    sun_hours_free(s);
+    return db_fail_prefix(err, "sun hours: ");
+  }
+  *out = s;
+  return DAYBAKE_OK;
+}
+
+void sun_hours_add(sun_hours *s, const float *vis, const float *slope, double weight_s, double dni_wm2) {
+  if (!(weight_s > 0)) return;
+  long long n = (long long)s->width * s->height;
+  const double energy_per_vis = dni_wm2 * weight_s / 3600.0 / ENERGY_UNIT;
+  const double seconds_per_vis = weight_s / HOURS_UNIT;
+  int64_t *sec = s->seconds, *en = s->energy;
+  mtx_lock(&s->lock);
+#pragma omp parallel for schedule(static)
+  for (long long k = 0; k < n; k++) {
+    float v = vis[k], c = slope[k];
+    if (!(v > 0.0f) || !(c > 0.0f)) continue;
+    if (sec) sec[k] += llround((double)v * seconds_per_vis);
+    if (en) en[k] += llround((double)v * (double)c * energy_per_vis);
+  }
+  mtx_unlock(&s->lock);
+}
+
+double sun_hours_frame_weight(const daybake_sun_frame *f, int count, int i) {
+  if (count < 2 || i < 0 || i >= count) return 0.0;
+  int lo = i > 0 ? i - 1 : i, hi = i < count - 1 ? i + 1 : i;
+  return (f[hi].utc - f[lo].utc) / 2.0;
+}
+
+static daybake_status write_map(const char *path, const int64_t *acc, double unit, const float *holes_h, int w, int h,
+                                const daybake_raster_geo *geo_in, const char *quantity, const char *unit_text,
+                                const char *span_text, daybake_error *err) {
+  size_t n = (size_t)w * (size_t)h;
+  float *px = db_alloc(n, sizeof(float), err);
+  if (!px) return db_fail_prefix(err, "%s: ", path);
+  int holes = 0;
+  for (size_t k = 0; k < n; k++) {
+    if (holes_h && isnan(holes_h[k])) { px[k] = -9999.0f; holes = 1; continue; }
+    px[k] = (float)((double)acc[k] * unit);
+  }
+  daybake_raster_geo geo = {0};
+  if (geo_in) geo = *geo_in;
+  geo.has_nodata = holes;
+  geo.nodata = -9999.0;
+  db_image_attr attrs[4] = {
+    {"daybake:quantity", DB_ATTR_TEXT, quantity, 0, 0},
+    {"daybake:unit", DB_ATTR_TEXT, unit_text, 0, 0},
+    {"daybake:span", DB_ATTR_TEXT, span_text, 0, 0},
+    {"Software", DB_ATTR_TEXT, "daybake " DAYBAKE_VERSION_STRING, 0, 0},
+  };
+  db_image im = {.width = w, .height = h, .channels = 1, .type = DB_PIXEL_FLOAT, .pixels = px, .attrs = attrs,
+                 .nattrs = 4, .geo = &geo};
+  daybake_status st = db_mkdir_parents(path, err);
+  if (st == DAYBAKE_OK) st = db_image_write_atomic(path, &im, 1, NULL, NULL, NULL, err);
+  free(px);
+  return st;
+}
+
+daybake_status sun_hours_write(sun_hours *s, const float *holes_h, const daybake_raster_geo *geo, const char *span_text,
+                               daybake_error *err) {
+  daybake_status st = DAYBAKE_OK;
+  if (s->seconds)
+    st = write_map(s->hours_path, s->seconds, HOURS_UNIT / 3600.0, holes_h, s->width, s->height, geo,
+                   "hours of direct sun", "h", span_text, err);
+  if (st == DAYBAKE_OK && s->energy)
+    st = write_map(s->irradiation_path, s->energy, ENERGY_UNIT, holes_h, s->width, s->height, geo,
+                   "clear-sky direct irradiation on the slope", "Wh/m^2", span_text, err);
+  return st;
+}
+
+void sun_hours_free(sun_hours *s) {
+  if (!s) return;
+  mtx_destroy(&s->lock);
+  free(s->hours_path);
+  free(s->irradiation_path);
+  free(s->seconds);
+  free(s->energy);
+  free(s);
+}
