@@ -2,6 +2,7 @@
  * the site's latitude and longitude, and terrain.north_offset = auto, each taken from the file
  * only when the preset and the overrides left the key unset, announced once as a notice and
  * recorded in the manifest ("georef"). */
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -70,6 +71,10 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
 
   if (g->note[0]) warn(&t, "%s", g->note);
   if (!GIVEN("terrain", "cell_size")) {
+    FILE *probe = g->driver[0] ? NULL : fopen(path, "rb");
+    if (!g->driver[0] && !probe) /* the loader's own message, before one about georeferencing */
+      return db_fail(err, DAYBAKE_E_IO, "terrain.heightmap: terrain: cannot open heightmap '%s': %s", path, strerror(errno));
+    if (probe) fclose(probe);
     if (!(g->dx_m > 0))
       return db_fail(err, DAYBAKE_E_INVALID,
                      "terrain.cell_size: heightmap '%s' has no georeferencing (no geotransform), so its cell size is not known: "

@@ -1,9 +1,9 @@
-# End to end: `daybake bench --models` measures every optional model on the Mont Blanc DEM, and
+# End to end: `daybake bench --models` measures every optional model on the shipped Mont Blanc DEM, and
 # the effects have the expected signs: curvature and refraction move shadows at a low sun, not at
 # noon; the sky-view factor changes the lightmap without moving any shadow.
 source "$(dirname "$0")/common.sh"
-[ -f "$DAYBAKE_SHARED_DATA/alps-montblanc.png" ] || skip "$DAYBAKE_SHARED_DATA/alps-montblanc.png not found"
-out=$("$DAYBAKE_BIN" bench --models --set "terrain.heightmap=$DAYBAKE_SHARED_DATA/alps-montblanc.png")
+# the preset's shipped GeoTIFF (presets/data/), so nothing outside the repository is needed
+out=$("$DAYBAKE_BIN" bench --models)
 echo "$out"
 row() { echo "$out" | awk -v m="$1" -v w="$2" 'index($0, m) == 1 && index($0, w) { print $(NF - 1), $NF }'; }
 for m in refraction curvature "sun disk" atmosphere "sky-view"; do

@@ -79,7 +79,7 @@ int main(void) {
   /* Relative heightmap paths resolve against the preset's folder. */
   snprintf(path, sizeof path, "%s/montblanc.ini", dirpath);
   CHECK_OK(daybake_scene_load(&sc, path, &err), &err);
-  CHECK(strstr(sc.terrain.heightmap, "/presets/../../shared/data/alps-montblanc.png") != NULL);
+  CHECK(strstr(sc.terrain.heightmap, "/presets/data/alps-montblanc.tif") != NULL);
 
   /* Errors name the file, the line and the key or value at fault. */
   const char *tmp = test_tmpdir("scene_presets");
