@@ -69,8 +69,8 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
 #define GIVEN(sec, key) daybake_scene_key_given(in, sec, key)
   taken t = {{0}, 0, notice, user, path};
 
-  if (g->note[0]) warn(&t, "%s", g->note);
   if (!GIVEN("terrain", "cell_size")) {
+    if (g->note[0]) warn(&t, "%s", g->note);
     FILE *probe = g->driver[0] ? NULL : fopen(path, "rb");
     if (!g->driver[0] && !probe) /* the loader's own message, before one about georeferencing */
       return db_fail(err, DAYBAKE_E_IO, "terrain.heightmap: terrain: cannot open heightmap '%s': %s", path, strerror(errno));
