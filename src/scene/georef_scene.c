@@ -20,30 +20,32 @@ typedef struct taken {
   const char *path;
 } taken;
 
-static void take(taken *t, const char *key, double value, const char *fmt, ...) DB_PRINTF(4, 5);
-static void take(taken *t, const char *key, double value, const char *fmt, ...) {
-  db_buf_printf(&t->json, "%s\"%s\": %.17g", t->n++ ? ", " : "", key, value);
+/* "KEY from heightmap 'PATH': ..." for a value taken, "warning: heightmap 'PATH': ..." (which the
+ * CLI prints even when --quiet) for a caveat. */
+static void vsay(taken *t, const char *key, const char *fmt, va_list ap) {
   if (!t->notice) return;
-  char what[600], line[1400];
-  va_list ap;
-  va_start(ap, fmt);
+  char what[900], line[1400];
   vsnprintf(what, sizeof what, fmt, ap);
-  va_end(ap);
-  snprintf(line, sizeof line, "%s from heightmap '%s': %s", key, t->path, what);
+  if (key) snprintf(line, sizeof line, "%s from heightmap '%s': %s", key, t->path, what);
+  else snprintf(line, sizeof line, "warning: heightmap '%s': %s", t->path, what);
   t->notice(t->user, line);
 }
 
-/* Warnings start with "warning:", which the CLI prints even when --quiet. */
-static void warn(taken *t, const char *fmt, ...) DB_PRINTF(2, 3);
-static void warn(taken *t, const char *fmt, ...) {
-  if (!t->notice) return;
-  char what[900], line[1400];
+static void take(taken *t, const char *key, double value, const char *fmt, ...) DB_PRINTF(4, 5);
+static void take(taken *t, const char *key, double value, const char *fmt, ...) {
+  db_buf_printf(&t->json, "%s\"%s\": %.17g", t->n++ ? ", " : "", key, value);
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(what, sizeof what, fmt, ap);
+  vsay(t, key, fmt, ap);
   va_end(ap);
-  snprintf(line, sizeof line, "warning: heightmap '%s': %s", t->path, what);
-  t->notice(t->user, line);
+}
+
+static void warn(taken *t, const char *fmt, ...) DB_PRINTF(2, 3);
+static void warn(taken *t, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsay(t, NULL, fmt, ap);
+  va_end(ap);
 }
 
 void scene_geo_free(scene_geo *geo) {
