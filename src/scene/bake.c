@@ -309,8 +309,6 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
   for (int i = 0; i < 2; i++) {
     rel[i][0] = paths[i][0] = 0;
     if (!names[i][0]) continue;
-    if (!ends_with(names[i], ".tif") && !ends_with(names[i], ".tiff"))
-      return db_fail(err, DAYBAKE_E_INVALID, "%s: '%s' must end in .tif or .tiff (a GeoTIFF)", keys[i], names[i]);
     range_name(rel[i], sizeof rel[i], names[i], suffix);
     daybake_status s = join_out(paths[i], sizeof paths[i], dir, rel[i], err);
     if (s != DAYBAKE_OK) return db_fail_prefix(err, "%s: ", keys[i]);

@@ -481,6 +481,12 @@ daybake_status daybake_scene_validate(const daybake_scene *sc, daybake_error *er
     if (!ext || (strcmp(ext, ".exr") && strcmp(ext, ".png") && strcmp(ext, ".tif") && strcmp(ext, ".tiff")))
       return db_fail(err, DAYBAKE_E_INVALID, "output.images: '%s' must end in .exr, .png, .tif or .tiff", sc->output.images);
   }
+  const char *maps[2][2] = {{"output.sun_hours", sc->output.sun_hours}, {"output.irradiation", sc->output.irradiation}};
+  for (int i = 0; i < 2; i++) {
+    const char *ext = strrchr(maps[i][1], '.');
+    if (maps[i][1][0] && (!ext || (strcmp(ext, ".tif") && strcmp(ext, ".tiff"))))
+      return db_fail(err, DAYBAKE_E_INVALID, "%s: '%s' must end in .tif or .tiff (a GeoTIFF)", maps[i][0], maps[i][1]);
+  }
   const char *fmts[] = {"auto", "r8", "rgba8_srgb", "r16f", "rgba16f"};
   int ok = 0;
   for (int i = 0; i < 5; i++) ok |= !strcmp(sc->output.texture_format, fmts[i]);
