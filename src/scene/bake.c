@@ -281,7 +281,7 @@ typedef struct bake_state {
   daybake_scene *eff;              /* the scene with the values its heightmap file declares */
   scene_geo geo;
   sun_hours *sunh;                 /* output.sun_hours / output.irradiation; NULL when neither */
-  char sunh_json[2 * DAYBAKE_PATH_MAX + 64];
+  char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -313,7 +313,16 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
     daybake_status s = join_out(paths[i], sizeof paths[i], dir, rel[i], err);
     if (s != DAYBAKE_OK) return db_fail_prefix(err, "%s: ", keys[i]);
   }
-  snprintf(st->sunh_json, sizeof st->sunh_json, "{\"hours\": \"%s\", \"irradiation\": \"%s\"}", rel[0], rel[1]);
+  db_buf j = {0};
+  db_buf_puts(&j, "{\"hours\": ");
+  db_buf_json_string(&j, rel[0]);
+  db_buf_puts(&j, ", \"irradiation\": ");
+  db_buf_json_string(&j, rel[1]);
+  db_buf_puts(&j, "}");
+  int failed = j.failed || !j.data || strlen(j.data) >= sizeof st->sunh_json;
+  if (!failed) strcpy(st->sunh_json, j.data);
+  db_buf_free(&j);
+  if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "output.sun_hours: manifest entry too long");
   return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm.width, st->hm.height,
                         &st->sunh, err);
 }
