@@ -96,7 +96,10 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
            g->crs_name);
     }
     if (!GIVEN("terrain", "cell_size_y")) db_buf_printf(&t.json, ", \"cell_size_y\": %.17g", g->dy_m);
-  }
+  } else if (g->dx_m > 0 && g->crs_wkt && (in->terrain.cell_size > 3 * g->dx_m || in->terrain.cell_size < g->dx_m / 3))
+    /* e.g. a geographic grid's degrees given as metres: the bake would be almost all shadow */
+    warn(&t, "terrain.cell_size %g m is far from its cells' %.6g m (%s CRS '%s'); the value set is used", in->terrain.cell_size,
+         g->dx_m, g->geographic ? "geographic" : "projected", g->crs_name);
   if (!GIVEN("terrain", "nodata") && g->has_nodata) {
     out->terrain.has_nodata = 1;
     out->terrain.nodata = g->nodata;

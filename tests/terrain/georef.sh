@@ -77,6 +77,11 @@ near "$(taken "$t/geo/manifest.json" nodata)" -9999 0 "band NoData"
 # the warped corners are NoData (-9999): filled from their neighbours, so the lowest height stays ~920 m
 grep -q '"base_m": 9[0-9][0-9]\.' "$t/geo/manifest.json" || fail "the warped map's NoData corners became heights: $(grep '"base_m"' "$t/geo/manifest.json")"
 
+# a geographic grid's degrees given as metres is used (the user set it) but warned about
+"$DAYBAKE_BIN" bake --set "terrain.heightmap=$t/geo.tif" --set terrain.cell_size=0.0012 "${quick[@]}" --quiet \
+  --out "$t/geo_deg" 2>"$t/geo_deg.log"
+grep -q "warning: .*terrain.cell_size 0.0012 m is far from" "$t/geo_deg.log" || fail "no warning for degrees as metres: $(cat "$t/geo_deg.log")"
+
 # 5. NoData from the band equals --set terrain.nodata by hand.
 gdal_translate -q -a_nodata 1500 -ot Int16 "$t/utm.tif" "$t/nd.tif"
 "$DAYBAKE_BIN" bake --set "terrain.heightmap=$t/nd.tif" "${quick[@]}" --quiet --out "$t/nd"
