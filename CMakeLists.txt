@@ -56,6 +56,8 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# GDAL reads and writes georeferenced rasters (its CMake config package, GDAL::GDAL).
+find_package(GDAL CONFIG REQUIRED)
 
 set(DAYBAKE_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real DEMs used by tests and benchmarks (tests skip when absent)")
@@ -95,10 +97,10 @@ endfunction()
 
 daybake_stage(core)
 daybake_stage(sun DEPS daybake_core)
-daybake_stage(terrain DEPS daybake_core PACKAGES PkgConfig::OIIO OpenMP::OpenMP_CXX)
+daybake_stage(terrain DEPS daybake_core PACKAGES PkgConfig::OIIO GDAL::GDAL OpenMP::OpenMP_CXX)
 daybake_stage(trace DEPS daybake_terrain daybake_core)
 daybake_stage(color DEPS daybake_core PACKAGES PkgConfig::OCIO OpenMP::OpenMP_CXX)
-daybake_stage(encode DEPS daybake_color daybake_core PACKAGES PkgConfig::OIIO PkgConfig::FFMPEG PkgConfig::XXHASH)
+daybake_stage(encode DEPS daybake_color daybake_core PACKAGES PkgConfig::OIIO PkgConfig::FFMPEG PkgConfig::XXHASH GDAL::GDAL)
 daybake_stage(scene DEPS daybake_encode daybake_trace daybake_sun daybake_terrain daybake_color daybake_core PACKAGES PkgConfig::INIH)
 
 # The built-in default scene is presets/default.ini compiled in, so `daybake bake` with no preset
@@ -119,7 +121,7 @@ target_include_directories(daybake_scene_obj PRIVATE "${PROJECT_BINARY_DIR}/gene
 # libdaybake: the public C API (include/daybake/), shared (soname = major version, exports only
 # daybake_* through cmake/daybake.map) and static (PIC, for plugins and static programs).
 set(_daybake_objects "")
-set(_daybake_packages PkgConfig::OIIO PkgConfig::OCIO PkgConfig::FFMPEG PkgConfig::INIH PkgConfig::XXHASH
+set(_daybake_packages PkgConfig::OIIO PkgConfig::OCIO PkgConfig::FFMPEG PkgConfig::INIH PkgConfig::XXHASH GDAL::GDAL
     OpenMP::OpenMP_C OpenMP::OpenMP_CXX Threads::Threads m)
 foreach(_stage ${DAYBAKE_STAGES})
   list(APPEND _daybake_objects $<TARGET_OBJECTS:daybake_${_stage}_obj>)

@@ -23,6 +23,8 @@
 #include "daybake/video.h"
 #include "scene/bake_internal.h"
 #include "scene/pipeline.h"
+#include "scene/lightmap.h"
+#include "scene/sun_hours.h"
 
 #define EARTH_RADIUS_M 6371008.8
 #define MAX_SINKS 8
@@ -62,6 +64,7 @@ daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm
   to.nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
   /* A repeating surface needs a generated map that repeats too, or every tile border is a seam. */
   to.periodic = sc->terrain.edge == DAYBAKE_EDGE_WRAP;
+  to.band = sc->terrain.band;
   daybake_status s;
   if (sc->terrain.heightmap[0]) {
     s = daybake_heightmap_load(sc->terrain.heightmap, &to, hm, err);
@@ -277,6 +280,10 @@ typedef struct bake_state {
   daybake_sun_frame *frames;
   float *svf;
   int atlas_cols, atlas_rows;
+  daybake_scene *eff;              /* the scene with the values its heightmap file declares */
+  scene_geo geo;
+  sun_hours *sunh;                 /* output.sun_hours / output.irradiation; NULL when neither */
+  char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -286,6 +293,37 @@ static void bake_state_free(bake_state *st) {
   daybake_heightmap_free(&st->hm);
   free(st->frames);
   free(st->svf);
+  free(st->eff);
+  scene_geo_free(&st->geo);
+  sun_hours_free(st->sunh);
+}
+
+/* The sun-hours maps are written once, at the end of the span; nothing is on disk before. */
+static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, const char *suffix, bake_state *st,
+                                     daybake_error *err) {
+  const char *keys[2] = {"output.sun_hours", "output.irradiation"};
+  const char *names[2] = {sc->output.sun_hours, sc->output.irradiation};
+  char paths[2][DAYBAKE_PATH_MAX * 2], rel[2][DAYBAKE_PATH_MAX];
+  if (!names[0][0] && !names[1][0]) return DAYBAKE_OK;
+  for (int i = 0; i < 2; i++) {
+    rel[i][0] = paths[i][0] = 0;
+    if (!names[i][0]) continue;
+    range_name(rel[i], sizeof rel[i], names[i], suffix);
+    daybake_status s = join_out(paths[i], sizeof paths[i], dir, rel[i], err);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, "%s: ", keys[i]);
+  }
+  db_buf j = {0};
+  db_buf_puts(&j, "{\"hours\": ");
+  db_buf_json_string(&j, rel[0]);
+  db_buf_puts(&j, ", \"irradiation\": ");
+  db_buf_json_string(&j, rel[1]);
+  db_buf_puts(&j, "}");
+  int failed = j.failed || !j.data || strlen(j.data) >= sizeof st->sunh_json;
+  if (!failed) strcpy(st->sunh_json, j.data);
+  db_buf_free(&j);
+  if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "output.sun_hours: manifest entry too long");
+  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm.width, st->hm.height,
+                        &st->sunh, err);
 }
 
 static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m, const char *dir,
@@ -299,6 +337,8 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.bits = sc->output.image_bits;
     io.color = st->color;
     io.colorspace = nonempty(sc->output.image_colorspace);
+    daybake_raster_geo geo;
+    io.geo = scene_raster_geo(&st->geo, &st->hm, sc->terrain.nodata_hole, &geo);
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
     st->sinks[st->nsinks++] = st->images;
   }
@@ -366,7 +406,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     if (s != DAYBAKE_OK) return db_fail_prefix(err, "output.texture_array: ");
     st->sinks[st->nsinks++] = k;
   }
-  return DAYBAKE_OK;
+  return open_sun_hours(sc, dir, suffix, st, err);
 }
 
 /* Aborts every sink, the ones that keep partial output (the video) last, and adds what an abort
@@ -414,12 +454,12 @@ static daybake_status sky_view_threads(const daybake_heightmap *hm, daybake_edge
   return j.status;
 }
 
-daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options *opt_in,
+daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   daybake_bake_options opt;
   if (opt_in) opt = *opt_in; else daybake_bake_options_default(&opt);
   if (result) memset(result, 0, sizeof *result);
-  daybake_status s = daybake_scene_validate(sc, err);
+  daybake_status s = daybake_scene_validate(scene_in, err);
   if (s != DAYBAKE_OK) return s;
   double t_call = now_s();
   daybake_bake_stats *stats = result ? &result->stats : NULL;
@@ -436,6 +476,10 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   char dir[DAYBAKE_PATH_MAX];
   char manifest_path[DAYBAKE_PATH_MAX * 2 + 32] = "";
   char warning[512];
+  /* From here on the scene is the one with the heightmap's declared values filled in. */
+  if (!(st.eff = db_alloc(1, sizeof *st.eff, err))) return DAYBAKE_E_NOMEM;
+  if ((s = scene_resolve_georef(scene_in, st.eff, &st.geo, opt.notice, opt.user, err)) != DAYBAKE_OK) goto fail;
+  const daybake_scene *sc = st.eff;
   if ((s = scene_sun_frames(sc, &st.frames, &nframes, warning, sizeof warning, err)) != DAYBAKE_OK) goto fail;
   if (warning[0]) notice(&opt, "warning: %s", warning);
   if (nframes < 1) { s = db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames"); goto fail; }
@@ -529,6 +573,7 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
                first, last, nframes, models.channels, daybake_method_name(sc->light.method));
       s = daybake_manifest_set(st.manifest, "frames_range", buf, err);
     }
+    if (s == DAYBAKE_OK && st.geo.json) s = daybake_manifest_set(st.manifest, "georef", st.geo.json, err);
     if (s == DAYBAKE_OK && st.atlas_cols > 0) {
       char buf[128];
       snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st.atlas_cols, st.atlas_rows);
@@ -547,12 +592,20 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
     .sc = sc, .models = &models, .hm = &st.hm, .svf = st.svf, .tracer = st.tracer, .frames = st.frames,
     .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
     .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
-    .opt = &opt, .result = result,
+    .opt = &opt, .result = result, .sunh = st.sunh, .day_frames = nframes,
   };
   if (stats) stats->load_s = now_s() - t_call;
   s = bake_pipeline_run(&pl, &done, &listed, err);
   if (result) result->frames_written = listed;
   if (s != DAYBAKE_OK) goto fail_output;
+  if (st.sunh) {
+    daybake_raster_geo geo;
+    char span[128];
+    snprintf(span, sizeof span, "%s .. %s (%d frames)", st.frames[first].utc_text, st.frames[last].utc_text, count);
+    if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) != DAYBAKE_OK ||
+        (s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err)) != DAYBAKE_OK)
+      goto fail_output;
+  }
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;
   bake_state_free(&st);

@@ -19,6 +19,7 @@
 #include "core/internal.h"
 #include "scene/lightmap.h"
 #include "scene/pipeline.h"
+#include "scene/sun_hours.h"
 #include "trace/trace_internal.h"
 
 /* A frame's buffer is counted in frames held at once: two beyond the ones being traced keep the
@@ -122,6 +123,10 @@ static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slo
     float *slope = m->channels == 1 ? slot->lm : slope_buf;
     if ((s = trace_slope_threads(hm, sc->terrain.normals, sc->terrain.edge, az, el, in->trace_threads, slope, err)) != DAYBAKE_OK)
       return s;
+    /* Before the compose, which overwrites a grey frame's slope term in place. */
+    if (in->sunh)
+      sun_hours_add(in->sunh, vis, slope, sun_hours_frame_weight(in->frames, in->day_frames, i),
+                    daybake_sun_direct_normal(f->utc, f->pos.elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity));
     lightmap_compose(&light, vis, slope, in->svf, holes, n, in->trace_threads, slot->lm);
   } else {
     lightmap_compose(&light, NULL, NULL, in->svf, holes, n, in->trace_threads, slot->lm);

@@ -22,6 +22,8 @@ typedef struct bake_pipeline {
   int workers, trace_threads, in_flight;
   const daybake_bake_options *opt;
   daybake_bake_result *result;      /* NULL or frames_written and stats updated */
+  struct sun_hours *sunh;           /* NULL, or the day's sun-hours maps each traced frame adds to */
+  int day_frames;                   /* frames in the whole day (sun-hours frame weights) */
 } bake_pipeline;
 
 /* Frames traced at once and threads per frame for `threads` and `count` frames: every thread
