@@ -42,6 +42,10 @@ double db_wrap360(double deg);
  * or surrounding space, which strtod alone would accept), as a finite double. 0 on success. */
 int db_parse_decimal(const char *s, double *out);
 
+/* DAYBAKE_E_FORMAT naming the chunk when a PNG file declares a chunk longer than the file
+ * (libpng would allocate it first); DAYBAKE_OK for any other file (src/core/png_check.c). */
+daybake_status db_png_check_chunks(const char *path, daybake_error *err);
+
 /* Write a file atomically: data goes to "path.tmp" and is renamed over path, so a reader never
  * sees a half-written file and a failure leaves the old file (if any) in place. */
 daybake_status db_write_file_atomic(const char *path, const void *data, size_t size, daybake_error *err);

@@ -71,6 +71,8 @@ static int hash_subimage(void *ctx, int subimage, const db_image *im) {
  * that of its only image. */
 daybake_status daybake_checksum_image_file(const char *path, char hex[33], daybake_error *err) {
   hex[0] = 0;
+  daybake_status pc = db_png_check_chunks(path, err);
+  if (pc != DAYBAKE_OK) return pc;
   file_hash fh;
   fh.st = XXH3_createState();
   if (!fh.st) return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot allocate the hash state", path);

@@ -10,6 +10,13 @@
 
 #include "daybake/daybake.h"
 
+/* OpenImageIO's PNG reader leaks a string on some truncated text chunks (as in
+ * tests/terrain/test_values.c); the full unwind lets the suppression see its frame. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:PngReadCallback\n"; }
+const char *__asan_default_options(void);
+const char *__asan_default_options(void) { return "fast_unwind_on_malloc=0"; }
+
 static const char *suffix_for(const uint8_t *d, size_t n) {
   if (n >= 4 && (!memcmp(d, "II*\0", 4) || !memcmp(d, "MM\0*", 4))) return ".tif";
   if (n >= 4 && !memcmp(d, "\x76\x2f\x31\x01", 4)) return ".exr";

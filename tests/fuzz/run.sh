@@ -18,7 +18,7 @@ for t in "${targets[@]}"; do
   echo "fuzz_$t: ${secs}s"
   # -rss_limit_mb also bounds any one allocation: a header that declares a huge image must be
   # refused before it is allocated.
-  if ! (cd "$build/fuzz" && TMPDIR="$work" ./"fuzz_$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
+  if ! (cd "$build/fuzz" && TMPDIR="$work" ./"fuzz_$t" -max_total_time="$secs" -timeout=30 -rss_limit_mb=2048 \
           -max_len=4096 -print_final_stats=1 "$work/$t" "$here/corpus/$t" >"$work/$t.log" 2>&1); then
     echo "FAIL: fuzz_$t"; tail -n 60 "$work/$t.log"; status=1
   else

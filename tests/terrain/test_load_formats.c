@@ -1,6 +1,7 @@
 /* Loader on fixtures made here with oiiotool: 8/16-bit PNG, 16-bit/float/int16 TIFF, half EXR;
  * integer samples must arrive as the stored integers (not normalised), floats as they are. */
 #include <stdint.h>
+#include <string.h>
 
 #include "daybake/terrain.h"
 #include "test.h"
@@ -61,6 +62,34 @@ static void check_exact(const char *path, const double *expect, const daybake_te
   CHECK(hm.holes == 0);
   CHECK(hm.hmin == 0.0f);
   daybake_heightmap_free(&hm);
+}
+
+/* A PNG whose tEXt chunk declares 256 MiB in a file of a few hundred bytes (found by
+ * tests/fuzz/fuzz_heightmap): refused from the chunk table, before libpng allocates the length. */
+static void png_chunk_longer_than_file(void) {
+  char src[4096], path[4096];
+  snprintf(src, sizeof src, "%s/tests/fuzz/corpus/heightmap/h8.png", DAYBAKE_SOURCE_DIR);
+  unsigned char buf[4096];
+  FILE *f = fopen(src, "rb");
+  CHECK(f != NULL);
+  if (!f) return;
+  size_t n = fread(buf, 1, sizeof buf, f);
+  fclose(f);
+  unsigned char *text = NULL;
+  for (size_t i = 12; i + 4 <= n && !text; i++)
+    if (!memcmp(buf + i, "tEXt", 4)) text = buf + i;
+  CHECK(text != NULL);
+  if (!text) return;
+  text[-4] = 0x10; /* length 0x1000004c or so: the first byte of the big-endian length */
+  snprintf(path, sizeof path, "%s/long_chunk.png", dir);
+  f = fopen(path, "wb");
+  fwrite(buf, 1, n, f);
+  fclose(f);
+  daybake_heightmap hm;
+  daybake_error err = {0};
+  CHECK(daybake_heightmap_load(path, NULL, &hm, &err) == DAYBAKE_E_FORMAT);
+  CHECK_MSG(strstr(err.message, "long_chunk.png") && strstr(err.message, "chunk 'tEXt'") &&
+            strstr(err.message, "declares"), "%s", err.message);
 }
 
 int main(void) {
@@ -174,5 +203,6 @@ int main(void) {
     }
     daybake_heightmap_free(&hm);
   }
+  png_chunk_longer_than_file();
   return test_done();
 }
