@@ -205,6 +205,7 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   terrain_image img;
   int band = opt && opt->band > 0 ? opt->band : 1;
   if (opt && opt->band < 0) return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d is not a band number (1, 2, ...)", opt->band);
+  if ((st = db_png_check_chunks(path, err)) != DAYBAKE_OK) return st;
   st = terrain_gdal_should_read(path, band) ? terrain_gdal_read_band(path, band, &img, err)
                                             : terrain_image_read_first_channel(path, &img, err);
   if (st != DAYBAKE_OK) return st;
