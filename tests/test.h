@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -54,6 +55,24 @@ static inline const char *test_tmpdir(const char *name) {
   snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", path, path);
   if (system(cmd) != 0) { fprintf(stderr, "cannot create %s\n", path); exit(1); }
   return path;
+}
+
+/* Temp files (db_temp_open's "NAME.xxxxxxxx.tmp") left beside `path`: 0 after any write. */
+static inline int test_temps_left(const char *path) {
+  char dir[8192];
+  snprintf(dir, sizeof dir, "%s", path);
+  char *slash = strrchr(dir, '/');
+  const char *base = slash ? slash + 1 : path;
+  if (slash) *slash = 0; else snprintf(dir, sizeof dir, ".");
+  size_t bl = strlen(base);
+  DIR *d = opendir(dir);
+  int n = 0;
+  for (struct dirent *e; d && (e = readdir(d));) {
+    size_t el = strlen(e->d_name);
+    if (el > bl + 4 && !strncmp(e->d_name, base, bl) && !strcmp(e->d_name + el - 4, ".tmp")) n++;
+  }
+  if (d) closedir(d);
+  return n;
 }
 
 #endif

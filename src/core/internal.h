@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include "daybake/error.h"
 
 #ifdef __cplusplus
@@ -38,9 +39,34 @@ static inline double db_deg(double rad) { return rad * (180.0 / DB_PI); }
 /* Wrap an angle in degrees into [0, 360). */
 double db_wrap360(double deg);
 
-/* Write a file atomically: data goes to "path.tmp" and is renamed over path, so a reader never
- * sees a half-written file and a failure leaves the old file (if any) in place. */
+/* A temp file beside final_path, "FINAL.xxxxxxxx.tmp" with a random part, created with
+ * O_CREAT|O_EXCL|O_NOFOLLOW (mode 0666 less the umask): nothing planted under that name, a
+ * symlink included, is ever opened. fd is open read-write until commit or discard. */
+typedef struct db_tempfile { int fd; char path[4200]; } db_tempfile;
+daybake_status db_temp_open(const char *final_path, db_tempfile *t, daybake_error *err);
+/* Closes fd (when still open) and renames the temp file over final_path (a symlink there is
+ * replaced, its target untouched); removes the temp file on failure. */
+daybake_status db_temp_commit(db_tempfile *t, const char *final_path, daybake_error *err);
+/* Closes fd and removes the temp file. Safe to call twice. */
+void db_temp_discard(db_tempfile *t);
+/* A read-write scratch file created like db_temp_open beside near_path and unlinked at once. */
+FILE *db_scratch_file(const char *near_path, daybake_error *err);
+
+/* Write a file atomically through db_temp_open/db_temp_commit, so a reader never sees a
+ * half-written file and a failure leaves the old file (if any) in place. */
 daybake_status db_write_file_atomic(const char *path, const void *data, size_t size, daybake_error *err);
+
+/* Opens path read-only only when it is a regular file of at most max_bytes (0: no bound), without
+ * blocking on a FIFO or device and, with nofollow, refusing a symlink as the last component. */
+daybake_status db_open_regular(const char *path, int nofollow, long long max_bytes, int *fd, long long *size,
+                               daybake_error *err);
+
+/* The output folder's advisory lock: DIR/.daybake.lock, flock()ed and holding the holder's PID.
+ * A second caller is refused with a message naming that PID. unlock with remove_file drops the
+ * lock file too (for a bake that leaves the folder as it found it). */
+#define DB_LOCK_NAME ".daybake.lock"
+daybake_status db_folder_lock(const char *dir, int *fd, daybake_error *err);
+void db_folder_unlock(const char *dir, int fd, int remove_file);
 
 /* mkdir -p for the folder part of path (everything before the last '/'). */
 daybake_status db_mkdir_parents(const char *path, daybake_error *err);

@@ -1,4 +1,4 @@
-/* Checked allocation, atomic file writes, folder creation and a string buffer: the small
+/* Checked allocation, folder creation and a string buffer: the small
  * system-level pieces every stage needs, each reporting failures as daybake_error. */
 #include <errno.h>
 #include <math.h>
@@ -38,26 +38,6 @@ double db_wrap360(double deg) {
   if (r < 0) r += 360.0;
   if (r >= 360.0) r = 0.0; /* fmod of a tiny negative can round up to 360 */
   return r;
-}
-
-daybake_status db_write_file_atomic(const char *path, const void *data, size_t size, daybake_error *err) {
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "wb");
-  if (!f) return db_fail(err, DAYBAKE_E_IO, "%s: cannot write: %s", path, strerror(errno));
-  size_t w = fwrite(data, 1, size, f);
-  int bad = (w != size) | (fflush(f) != 0);
-  bad |= (fclose(f) != 0);
-  if (bad) {
-    remove(tmp);
-    return db_fail(err, DAYBAKE_E_IO, "%s: write failed: %s", path, strerror(errno));
-  }
-  if (rename(tmp, path) != 0) {
-    int e = errno;
-    remove(tmp);
-    return db_fail(err, DAYBAKE_E_IO, "%s: cannot replace: %s", path, strerror(e));
-  }
-  return DAYBAKE_OK;
 }
 
 daybake_status db_mkdir_p(const char *path, daybake_error *err) {

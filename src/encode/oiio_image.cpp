@@ -2,6 +2,7 @@
 // cross into C: every entry point catches them and reports a message naming the file.
 #include "encode/oiio_image.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cerrno>
@@ -11,6 +12,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "core/internal.h"
 
 namespace {
 
@@ -84,9 +87,11 @@ OIIO::ImageSpec make_spec(const db_image &im, const char *compression, bool numb
   return spec;
 }
 
-daybake_status write_images(const char *format_path, const char *write_path, const db_image *images,
-                            int count, const char *compression, db_image_loader loader, void *ctx,
-                            daybake_error *err) {
+// Writes through `proxy` (the temp file db_temp_open created) so that OIIO never opens a path of
+// its own: a name in the output folder could be swapped for a symlink between create and open.
+daybake_status write_images(const char *format_path, const char *write_path, OIIO::Filesystem::IOProxy *proxy,
+                            const db_image *images, int count, const char *compression, db_image_loader loader,
+                            void *ctx, daybake_error *err) {
   auto out = OIIO::ImageOutput::create(format_path);
   if (!out) {
     return fail(err, DAYBAKE_E_UNSUPPORTED,
@@ -95,6 +100,10 @@ daybake_status write_images(const char *format_path, const char *write_path, con
   if (count > 1 && !out->supports("multiimage")) {
     return fail(err, DAYBAKE_E_UNSUPPORTED,
                 std::string(format_path) + ": this format cannot hold several subimages");
+  }
+  if (!out->supports("ioproxy") || !out->set_ioproxy(proxy)) {
+    return fail(err, DAYBAKE_E_UNSUPPORTED,
+                std::string(format_path) + ": this OpenImageIO cannot write the format to an open file");
   }
   bool numbers_as_text = std::strcmp(out->format_name(), "png") == 0;
   std::vector<OIIO::ImageSpec> specs;
@@ -184,29 +193,37 @@ const char *db_pixel_type_name(db_pixel_type t) {
   return "unknown";
 }
 
-daybake_status db_image_write(const char *format_path, const char *write_path, const db_image *images,
-                              int count, const char *compression, db_image_loader loader,
-                              void *loader_ctx, daybake_error *err) {
-  if (count < 1) return fail(err, DAYBAKE_E_INTERNAL, std::string(write_path) + ": no subimages to write");
-  try {
-    return write_images(format_path, write_path, images, count, compression, loader, loader_ctx, err);
-  } catch (const std::exception &e) {
-    return fail(err, DAYBAKE_E_IO, std::string(write_path) + ": OpenImageIO: " + e.what());
-  } catch (...) {
-    return fail(err, DAYBAKE_E_IO, std::string(write_path) + ": OpenImageIO: unknown exception");
-  }
-}
-
 daybake_status db_image_write_atomic(const char *path, const db_image *images, int count, const char *compression,
                                      db_image_loader loader, void *loader_ctx, daybake_error *err) {
-  std::string tmp = std::string(path) + ".tmp";
-  daybake_status st = db_image_write(path, tmp.c_str(), images, count, compression, loader, loader_ctx, err);
-  if (st == DAYBAKE_OK && std::rename(tmp.c_str(), path) != 0) {
-    int e = errno;
-    st = fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot rename into place: " + std::strerror(e));
+  if (count < 1) return fail(err, DAYBAKE_E_INTERNAL, std::string(path) + ": no subimages to write");
+  db_tempfile tmp;
+  daybake_status st = db_temp_open(path, &tmp, err);
+  if (st != DAYBAKE_OK) return st;
+  std::FILE *f = fdopen(tmp.fd, "w+b");
+  if (!f) {
+    db_temp_discard(&tmp);
+    return fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot open the temp file: " + std::strerror(errno));
   }
-  if (st != DAYBAKE_OK) std::remove(tmp.c_str());
-  return st;
+  tmp.fd = -1; // f owns it now
+  try {
+    OIIO::Filesystem::IOFile proxy(f, OIIO::Filesystem::IOProxy::Write);
+    st = write_images(path, tmp.path, &proxy, images, count, compression, loader, loader_ctx, err);
+  } catch (const std::exception &e) {
+    st = fail(err, DAYBAKE_E_IO, std::string(tmp.path) + ": OpenImageIO: " + e.what());
+  } catch (...) {
+    st = fail(err, DAYBAKE_E_IO, std::string(tmp.path) + ": OpenImageIO: unknown exception");
+  }
+  bool flushed = std::fflush(f) == 0;
+  int e = errno;
+  bool closed = std::fclose(f) == 0;
+  if (st == DAYBAKE_OK && (!flushed || !closed)) {
+    st = fail(err, DAYBAKE_E_IO, std::string(path) + ": write failed: " + std::strerror(closed ? e : errno));
+  }
+  if (st != DAYBAKE_OK) {
+    db_temp_discard(&tmp);
+    return st;
+  }
+  return db_temp_commit(&tmp, path, err);
 }
 
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err) {

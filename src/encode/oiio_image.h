@@ -39,15 +39,10 @@ typedef struct db_image {
  * frames do not all fit in memory). Returns NULL with err filled on failure. */
 typedef const void *(*db_image_loader)(void *ctx, int i, daybake_error *err);
 
-/* Writes `count` subimages (count > 1 needs a format that holds several, i.e. EXR) to
- * `write_path`, choosing the format from `format_path`'s extension, so a temporary name can be
- * written and renamed. `compression`: NULL or e.g. "zip". */
-daybake_status db_image_write(const char *format_path, const char *write_path, const db_image *images,
-                              int count, const char *compression, db_image_loader loader,
-                              void *loader_ctx, daybake_error *err);
-
-/* db_image_write to PATH.tmp, renamed to `path` when complete and removed otherwise: `path` is
- * either the whole new file or untouched. */
+/* Writes `count` subimages (count > 1 needs a format that holds several, i.e. EXR) to a temp file
+ * db_temp_open created beside `path` (OIIO writes through an IOProxy on it, never by name), the
+ * format chosen from `path`'s extension, and renames it to `path` when complete: `path` is either
+ * the whole new file or untouched. `compression`: NULL or e.g. "zip". */
 daybake_status db_image_write_atomic(const char *path, const db_image *images, int count, const char *compression,
                                      db_image_loader loader, void *loader_ctx, daybake_error *err);
 

@@ -3,9 +3,10 @@
  * identifier, header, index, level index, Basic Data Format Descriptor, key/value data, then
  * the levels smallest first, each aligned to lcm(texel size, 4); no supercompression.
  *
- * Memory: frames arrive one at a time, and each mip level's layers are appended to a temp file
- * (PATH.levelN.tmp) as they come, so memory stays at a few float copies of one frame whatever
- * the number of layers; finish() assembles PATH.tmp from them and renames it into place. */
+ * Memory: frames arrive one at a time, and each mip level's layers are appended to a nameless
+ * scratch file beside PATH as they come, so memory stays at a few float copies of one frame
+ * whatever the number of layers; finish() assembles a temp file from them (db_temp_open) and
+ * renames it into place. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -101,10 +102,11 @@ static daybake_status box_downsample(const float *src, int sw, int sh, int ch, i
   return DAYBAKE_OK;
 }
 
+/* The level files are nameless scratch files: closing them is removing them. */
 static void close_level_files(sink_ktx2 *s, int remove_them) {
+  (void)remove_them;
   for (int l = 0; l < s->levels; l++) {
     if (s->level_file[l]) { fclose(s->level_file[l]); s->level_file[l] = NULL; }
-    if (remove_them && s->level_path[l][0]) remove(s->level_path[l]);
   }
 }
 
@@ -130,10 +132,8 @@ static daybake_status sink_ktx2_start(sink_ktx2 *s, const daybake_frame *frame, 
       !(s->tmp = db_alloc(n, sizeof(float), err)) || !(s->stored = db_alloc(n, 2, err)))
     return DAYBAKE_E_NOMEM;
   for (int l = 0; l < s->levels; l++) {
-    snprintf(s->level_path[l], sizeof s->level_path[l], "%s.level%d.tmp", s->path, l);
-    s->level_file[l] = fopen(s->level_path[l], "w+b");
-    if (!s->level_file[l])
-      return db_fail(err, DAYBAKE_E_IO, "%s: cannot create temp file %s: %s", s->path, s->level_path[l], strerror(errno));
+    snprintf(s->level_path[l], sizeof s->level_path[l], "level %d scratch file", l);
+    if (!(s->level_file[l] = db_scratch_file(s->path, err))) return DAYBAKE_E_IO;
   }
   return DAYBAKE_OK;
 }
@@ -314,15 +314,18 @@ static daybake_status sink_ktx2_finish(void *self, daybake_error *err) {
   put_u64(head + 64, 0); /* no supercompression global data */
   put_u64(head + 72, 0);
 
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", s->path);
-  FILE *f = fopen(tmp, "wb");
-  if (!f) {
+  db_tempfile tmp;
+  FILE *f = NULL;
+  if ((st = db_temp_open(s->path, &tmp, err)) == DAYBAKE_OK && !(f = fdopen(tmp.fd, "wb"))) {
     st = db_fail(err, DAYBAKE_E_IO, "%s: cannot write: %s", s->path, strerror(errno));
+    db_temp_discard(&tmp);
+  }
+  if (st != DAYBAKE_OK) {
     free(kvd);
     close_level_files(s, 1);
     return st;
   }
+  tmp.fd = -1; /* f owns it */
   int ok = fwrite(head, 1, 80, f) == 80;
   for (int l = 0; l < s->levels && ok; l++) {
     unsigned char li[24];
@@ -344,10 +347,8 @@ static daybake_status sink_ktx2_finish(void *self, daybake_error *err) {
   }
   if (fclose(f) != 0 && st == DAYBAKE_OK) st = db_fail(err, DAYBAKE_E_IO, "%s: write failed: %s", s->path, strerror(errno));
   close_level_files(s, 1);
-  if (st == DAYBAKE_OK && rename(tmp, s->path) != 0)
-    st = db_fail(err, DAYBAKE_E_IO, "%s: cannot rename into place: %s", s->path, strerror(errno));
-  if (st != DAYBAKE_OK) remove(tmp);
-  return st;
+  if (st != DAYBAKE_OK) { db_temp_discard(&tmp); return st; }
+  return db_temp_commit(&tmp, s->path, err);
 }
 
 static void sink_ktx2_abort(void *self) {

@@ -1,8 +1,9 @@
 /* Whole-day stacks in one file: a multi-subimage EXR (one half-float subimage per frame, named by
  * its local time) and a flipbook atlas (frames in a near-square grid of one 8-bit image).
  *
- * Memory: the EXR stack appends each frame's half pixels to PATH.frames.tmp and assembles the
- * file at finish one subimage at a time (one frame in memory); the atlas keeps its 8-bit canvas
+ * Memory: the EXR stack appends each frame's half pixels to a nameless scratch file beside PATH
+ * and assembles the file at finish one subimage at a time (one frame in memory); the atlas keeps
+ * its 8-bit canvas
  * (columns*w x rows*h x channels bytes) in memory. Both appear under their name only at a
  * successful finish (temp name + rename); abort removes every temp file. */
 #include <errno.h>
@@ -84,10 +85,9 @@ static daybake_status stack_first_frame(sink_stack *s, const daybake_frame *fram
     return s->canvas && s->cell ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
   }
   if (!(s->half_buf = db_alloc(n, sizeof *s->half_buf, err))) return DAYBAKE_E_NOMEM;
-  snprintf(s->tmp_frames, sizeof s->tmp_frames, "%s.frames.tmp", s->path);
-  s->frames_file = fopen(s->tmp_frames, "w+b");
-  if (!s->frames_file) return db_fail(err, DAYBAKE_E_IO, "%s: cannot create temp file: %s", s->tmp_frames, strerror(errno));
-  return DAYBAKE_OK;
+  snprintf(s->tmp_frames, sizeof s->tmp_frames, "%s (scratch file)", s->path);
+  s->frames_file = db_scratch_file(s->path, err);
+  return s->frames_file ? DAYBAKE_OK : DAYBAKE_E_IO;
 }
 
 static daybake_status sink_stack_add_frame(void *self, const daybake_frame *frame, daybake_frame_record *record,
@@ -135,7 +135,6 @@ static const void *load_exr_frame(void *ctx, int i, daybake_error *err) {
 
 static void stack_remove_temps(sink_stack *s) {
   if (s->frames_file) { fclose(s->frames_file); s->frames_file = NULL; }
-  if (s->tmp_frames[0]) { remove(s->tmp_frames); s->tmp_frames[0] = 0; }
 }
 
 static daybake_status sink_stack_finish(void *self, daybake_error *err) {

@@ -1,6 +1,10 @@
 /* Preview video sink: scene-linear frames -> colour processor -> quantisation -> libswscale with
  * explicit BT.709 coefficients -> libavcodec (H.264, HEVC, FFV1, ProRes) -> libavformat (.mp4, .mkv,
- * .mov). The file is written as PATH.part and renamed when complete, so a failure leaves nothing. */
+ * .mov). The file is written to a temp file beside PATH (db_temp_open: a fresh name, O_EXCL and
+ * O_NOFOLLOW) and renamed when complete, so a failure leaves nothing. libavformat opens files by
+ * URL itself, and mp4's faststart reopens the URL for its second pass, so it is handed
+ * /proc/self/fd/N of our descriptor: that names the inode we created, never a name in the output
+ * folder someone could swap for a symlink (a custom AVIOContext would not cover the reopen). */
 #define _POSIX_C_SOURCE 200809L /* strdup */
 #include <ctype.h>
 #include <stdarg.h>
@@ -38,7 +42,9 @@ static const struct {
 } codec_table[] = {{"h264", "libx264"}, {"hevc", "libx265"}, {"ffv1", "ffv1"}, {"prores", "prores_ks"}};
 
 typedef struct video_sink {
-  char *path, *part_path;
+  char *path;
+  db_tempfile part; /* the file being written; its fd keeps the inode part_url names */
+  char part_url[64];
   video_codec kind;
   const AVCodec *codec;
   const AVOutputFormat *ofmt;
@@ -135,12 +141,11 @@ static void video_destroy(void *self) {
   if (!v) return;
   if (v->started) { /* neither finished nor aborted: drop the partial file */
     video_release(v);
-    remove(v->part_path);
+    db_temp_discard(&v->part);
   }
   daybake_color_processor_free(v->proc);
   daybake_color_config_free(v->own_color);
   free(v->path);
-  free(v->part_path);
   free(v);
 }
 
@@ -159,11 +164,11 @@ static daybake_status video_encode(video_sink *v, AVFrame *frame, daybake_error 
     v->pkt->stream_index = v->st->index;
     rc = av_interleaved_write_frame(v->fmt, v->pkt);
     if (rc < 0)
-      return db_fail(err, DAYBAKE_E_IO, "video %s: writing a packet: %s", v->part_path, av_err(rc, eb, sizeof eb));
+      return db_fail(err, DAYBAKE_E_IO, "video %s: writing a packet: %s", v->part.path, av_err(rc, eb, sizeof eb));
   }
 }
 
-/* Encoder, muxer and buffers for frames of this size; the .part file is created here. */
+/* Encoder, muxer and buffers for frames of this size; the temp file is created here. */
 static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake_error *err) {
   char eb[400];
   int rc;
@@ -242,7 +247,11 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
     return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: cannot open encoder %s for %dx%d %s: %s", v->path,
                    v->codec->name, v->enc_w, v->enc_h, av_get_pix_fmt_name(v->pix_fmt), av_err(rc, eb, sizeof eb));
 
-  if ((rc = avformat_alloc_output_context2(&v->fmt, v->ofmt, NULL, v->part_path)) < 0 || !v->fmt)
+  daybake_status ts = db_temp_open(v->path, &v->part, err);
+  if (ts != DAYBAKE_OK) return db_fail_prefix(err, "video: ");
+  v->started = 1; /* from here on the temp file exists and must be cleaned up */
+  snprintf(v->part_url, sizeof v->part_url, "file:/proc/self/fd/%d", v->part.fd);
+  if ((rc = avformat_alloc_output_context2(&v->fmt, v->ofmt, NULL, v->part_url)) < 0 || !v->fmt)
     return db_fail(err, DAYBAKE_E_NOMEM, "video %s: cannot create the muxer: %s", v->path, av_err(rc, eb, sizeof eb));
   v->fmt->flags |= AVFMT_FLAG_BITEXACT; /* no random UIDs or library versions: reproducible bytes */
   v->st = avformat_new_stream(v->fmt, NULL);
@@ -265,9 +274,9 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
     av_dict_set(&v->st->metadata, "daybake_padding", pad, 0); /* kept by Matroska only */
   }
 
-  if ((rc = avio_open(&v->fmt->pb, v->part_path, AVIO_FLAG_WRITE)) < 0)
-    return db_fail(err, DAYBAKE_E_IO, "video %s: cannot create %s: %s", v->path, v->part_path, av_err(rc, eb, sizeof eb));
-  v->started = 1; /* from here on the .part file exists and must be cleaned up */
+  if ((rc = avio_open(&v->fmt->pb, v->part_url, AVIO_FLAG_WRITE)) < 0)
+    return db_fail(err, DAYBAKE_E_IO, "video %s: cannot open %s through %s: %s", v->path, v->part.path, v->part_url,
+                   av_err(rc, eb, sizeof eb));
   AVDictionary *mux_opts = NULL;
   if (!strcmp(v->ofmt->name, "mp4") || !strcmp(v->ofmt->name, "mov"))
     av_dict_set(&mux_opts, "movflags", "+faststart+write_colr", 0);
@@ -376,7 +385,7 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
   return DAYBAKE_OK;
 }
 
-/* Flush, trailer, close, rename .part to the final name. */
+/* Flush, trailer, close, rename the temp file to the final name. */
 static daybake_status video_close(video_sink *v, daybake_error *err) {
   char eb[400];
   daybake_status s = video_encode(v, NULL, err);
@@ -384,9 +393,8 @@ static daybake_status video_close(video_sink *v, daybake_error *err) {
   int rc = av_write_trailer(v->fmt);
   if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: writing the trailer: %s", v->path, av_err(rc, eb, sizeof eb));
   rc = avio_closep(&v->fmt->pb);
-  if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: closing: %s", v->part_path, av_err(rc, eb, sizeof eb));
-  if (rename(v->part_path, v->path) != 0)
-    return db_fail(err, DAYBAKE_E_IO, "video %s: cannot rename %s to it", v->path, v->part_path);
+  if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: closing: %s", v->part.path, av_err(rc, eb, sizeof eb));
+  if (db_temp_commit(&v->part, v->path, err) != DAYBAKE_OK) return db_fail_prefix(err, "video: ");
   video_release(v);
   v->started = 0;
   return DAYBAKE_OK;
@@ -395,11 +403,11 @@ static daybake_status video_close(video_sink *v, daybake_error *err) {
 static daybake_status video_finish(void *self, daybake_error *err) {
   video_sink *v = self;
   if (!v->started || v->frames == 0) {
-    if (v->started) { video_release(v); remove(v->part_path); v->started = 0; }
+    if (v->started) { video_release(v); db_temp_discard(&v->part); v->started = 0; }
     return db_fail(err, DAYBAKE_E_INVALID, "video %s: no frames were sent; nothing written", v->path);
   }
   daybake_status s = video_close(v, err);
-  if (s != DAYBAKE_OK) { video_release(v); remove(v->part_path); v->started = 0; }
+  if (s != DAYBAKE_OK) { video_release(v); db_temp_discard(&v->part); v->started = 0; }
   return s;
 }
 
@@ -409,7 +417,7 @@ static void video_abort(void *self) {
   /* With at least one frame the video is worth keeping: finalise it so it plays. */
   if (v->frames > 0 && video_close(v, NULL) == DAYBAKE_OK) return;
   video_release(v);
-  remove(v->part_path);
+  db_temp_discard(&v->part);
   v->started = 0;
 }
 
@@ -466,10 +474,8 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
   snprintf(v->preset, sizeof v->preset, "%s", preset);
   v->overlay = opt->overlay;
   v->path = strdup(path);
-  size_t plen = strlen(path) + 6;
-  v->part_path = malloc(plen);
-  if (!v->path || !v->part_path) { video_destroy(v); return db_fail(err, DAYBAKE_E_NOMEM, "video %s: out of memory", path); }
-  snprintf(v->part_path, plen, "%s.part", path);
+  v->part.fd = -1;
+  if (!v->path) { video_destroy(v); return db_fail(err, DAYBAKE_E_NOMEM, "video %s: out of memory", path); }
 
   const char *cs = opt->colorspace && *opt->colorspace ? opt->colorspace : DAYBAKE_CS_VIDEO;
   snprintf(v->colorspace, sizeof v->colorspace, "%s", cs);

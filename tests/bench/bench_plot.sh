@@ -12,7 +12,7 @@ rm -rf "$out" && mkdir -p "$out"
 info=$(oiiotool --info "$out/b.png")
 echo "$info"
 grep -q '860 x  560, 3 channel, uint8 png' <<<"$info" || { echo "unexpected PNG: $info"; exit 1; }
-[ ! -e "$out/b.png.tmp" ] || { echo "temporary left behind"; exit 1; }
+! ls "$out"/b.png*.tmp >/dev/null 2>&1 || { echo "temporary left behind"; exit 1; }
 # the legend's reference marker (#444444) and the plot's white background
 legend=$(oiiotool "$out/b.png" --cut 1x1+680+54 --printstats 2>&1 | grep -m1 'Stats Avg')
 grep -q '0.266667 0.266667 0.266667' <<<"$legend" || { echo "legend marker: $legend"; exit 1; }

@@ -26,9 +26,7 @@ int main(void) {
   CHECK(f && fread(got, 1, 8, f) == 5);
   if (f) fclose(f);
   CHECK(strcmp(got, "hello") == 0);
-  char tmp[4300];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  CHECK(access(tmp, F_OK) != 0);
+  CHECK(test_temps_left(path) == 0);
   /* A folder where a file should be is reported, naming the path. */
   snprintf(path, sizeof path, "%s/a/b/c.txt/d", dir);
   CHECK(db_mkdir_p(path, &err) == DAYBAKE_E_IO);

@@ -94,9 +94,7 @@ int main(void) {
   unsigned char sig[8] = {0};
   CHECK(f && fread(sig, 1, 8, f) == 8 && memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0);
   if (f) fclose(f);
-  char tmp[2400];
-  snprintf(tmp, sizeof tmp, "%s.tmp", a);
-  CHECK(!exists(tmp));
+  CHECK(test_temps_left(a) == 0);
 
   readback r = {0};
   CHECK_OK(db_image_read(a, keep, &r, &err), &err);
@@ -154,21 +152,19 @@ int main(void) {
   CHECK(db_canvas_write(c, bad, &err) == DAYBAKE_E_IO);
   CHECK_MSG(strstr(err.message, bad) != NULL, "%s", err.message);
   /* the target is a folder: the temporary is written, the rename fails and it is removed */
-  char folder[2300], folder_tmp[2400];
+  char folder[2300];
   snprintf(folder, sizeof folder, "%s/taken.png", dir);
-  snprintf(folder_tmp, sizeof folder_tmp, "%s.tmp", folder);
   CHECK(mkdir(folder, 0777) == 0);
   err = (daybake_error){0};
   CHECK(db_canvas_write(c, folder, &err) == DAYBAKE_E_IO);
   CHECK_MSG(strstr(err.message, folder) != NULL, "%s", err.message);
-  CHECK(!exists(folder_tmp));
+  CHECK(test_temps_left(folder) == 0);
   /* an extension OpenImageIO has no writer for */
   snprintf(bad, sizeof bad, "%s/p.notaformat", dir);
   err = (daybake_error){0};
   CHECK(db_canvas_write(c, bad, &err) != DAYBAKE_OK);
   CHECK_MSG(strstr(err.message, bad) != NULL, "%s", err.message);
-  snprintf(tmp, sizeof tmp, "%s.tmp", bad);
-  CHECK(!exists(bad) && !exists(tmp));
+  CHECK(!exists(bad) && test_temps_left(bad) == 0);
   db_canvas_free(c);
 
   err = (daybake_error){0};

@@ -59,10 +59,9 @@ static void round_trip(const char *dir, const char *pattern, int bits, int chann
     CHECK(strlen(rec.checksum) == 32);
     CHECK(strcmp(rec.pixel_type, db_pixel_type_name(want)) == 0);
     CHECK(rec.width == W && rec.height == H && rec.channels == channels);
-    char path[4096], tmp[4200], hex[33];
+    char path[4096], hex[33];
     snprintf(path, sizeof path, "%s/%s", dir, rec.file);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    CHECK_MSG(access(tmp, F_OK) != 0, "temp file %s left behind", tmp);
+    CHECK_MSG(test_temps_left(path) == 0, "temp file left beside %s", path);
     CHECK_OK(daybake_checksum_image_file(path, hex, &err), &err);
     CHECK_MSG(strcmp(hex, rec.checksum) == 0, "%s: decoded %s, record %s", path, hex, rec.checksum);
 

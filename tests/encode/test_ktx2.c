@@ -269,7 +269,7 @@ int main(void) {
   float px[16 * 16] = {0};
   daybake_frame f = {.width = 16, .height = 16, .channels = 1, .pixels = px};
   CHECK_OK(daybake_sink_add_frame(sink, &f, NULL, &err), &err);
-  CHECK(count_files(adir) > 0);
+  CHECK(count_files(adir) == 0); /* the staged levels are nameless scratch files */
   f.width = 8;
   CHECK(daybake_sink_add_frame(sink, &f, NULL, &err) == DAYBAKE_E_INVALID && strstr(err.message, "a.ktx2"));
   daybake_sink_abort(sink);

@@ -94,9 +94,7 @@ int main(void) {
     CHECK(frames && frames->type == DB_JSON_ARRAY && (int)frames->count == k + 1);
     CHECK(v && db_json_member(v, "complete")->type == DB_JSON_FALSE);
     db_json_free(v);
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", manifest);
-    CHECK(access(tmp, F_OK) != 0);
+    CHECK(test_temps_left(manifest) == 0);
   }
   /* a frame without a file (e.g. only in a video) is listed without a checksum */
   daybake_frame_info only_video = {.index = 99, .utc_text = "2026-06-21T20:00:00Z"};
@@ -106,18 +104,20 @@ int main(void) {
   CHECK_OK(daybake_sink_finish(sink, &err), &err);
   daybake_sink_free(sink);
 
-  /* atomic: when the rewrite cannot happen (its temp name is taken by a folder), the previous
-   * manifest stays whole and the error names the file */
-  char tmpdir_path[4200];
-  snprintf(tmpdir_path, sizeof tmpdir_path, "%s.tmp", manifest);
-  mkdir(tmpdir_path, 0777);
+  /* atomic: when the rewrite cannot happen (a non-empty folder stands at its name), the error
+   * names the file and no temp file is left */
+  char kept[4200], inside[4300];
+  snprintf(kept, sizeof kept, "%s.kept", manifest);
+  snprintf(inside, sizeof inside, "%s/x", manifest);
+  CHECK(rename(manifest, kept) == 0 && mkdir(manifest, 0777) == 0 && mkdir(inside, 0777) == 0);
   daybake_frame_info extra = {.index = 100};
   CHECK(daybake_manifest_add_frame(m, &extra, &none, &err) == DAYBAKE_E_IO);
   CHECK(strstr(err.message, "manifest.json") != NULL);
+  CHECK(test_temps_left(manifest) == 0);
+  CHECK(rmdir(inside) == 0 && rmdir(manifest) == 0 && rename(kept, manifest) == 0);
   v = load(manifest);
   CHECK(v && db_json_member(v, "frames")->count == FRAMES + 1); /* the state before the failed rewrite */
   db_json_free(v);
-  rmdir(tmpdir_path);
 
   CHECK_OK(daybake_manifest_close(m, 1, &err), &err);
 
@@ -164,14 +164,14 @@ int main(void) {
   static copy c;
   CHECK_OK(db_image_read(path, keep, &c, &err), &err);
   c.data[7] ^= 1;
-  CHECK_OK(db_image_write(path, path, &c.im, 1, NULL, NULL, NULL, &err), &err);
+  CHECK_OK(db_image_write_atomic(path, &c.im, 1, NULL, NULL, NULL, &err), &err);
   CHECK(daybake_verify(manifest, &rep, &err) == DAYBAKE_E_MISMATCH);
   CHECK(rep.mismatched == 1 && rep.missing == 0);
   CHECK_MSG(strcmp(rep.bad, "11:frames/f_011.png") == 0, "bad = '%s'", rep.bad);
   CHECK_MSG(strcmp(rep.details, "11 frames/f_011.png: checksum differs\n") == 0, "details = '%s'", rep.details);
   if (have_cli) CHECK(run_cli(args) == 1);
   c.data[7] ^= 1; /* back as it was: verify passes again, so it was that byte */
-  CHECK_OK(db_image_write(path, path, &c.im, 1, NULL, NULL, NULL, &err), &err);
+  CHECK_OK(db_image_write_atomic(path, &c.im, 1, NULL, NULL, NULL, &err), &err);
   CHECK_OK(daybake_verify(manifest, &rep, &err), &err);
 
   /* a corrupt file (bytes overwritten in the middle) and a missing one */

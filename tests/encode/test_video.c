@@ -175,15 +175,14 @@ static void test_odd_size(const char *dir) {
 }
 
 static void test_abort(const char *dir) {
-  char path[2300], part[2400];
+  char path[2300];
   daybake_error err = {0};
   /* Abort after 3 frames: a complete, playable file with those 3 frames. */
   snprintf(path, sizeof path, "%s/aborted.mp4", dir);
-  snprintf(part, sizeof part, "%s.part", path);
   daybake_video_options o = options(path);
   o.preset = "ultrafast";
   CHECK_OK(write_video(&o, 64, 64, 1, 3, 0, &err), &err);
-  CHECK(file_exists(path) && !file_exists(part));
+  CHECK(file_exists(path) && test_temps_left(path) == 0);
   decoded d;
   CHECK(decode_file(path, AV_PIX_FMT_NONE, &d) == 0);
   CHECK_MSG(d.frames == 3, "aborted video has %d frames", d.frames);
@@ -192,13 +191,12 @@ static void test_abort(const char *dir) {
   CHECK_MSG(strcmp(nb, "3") == 0, "nb_frames '%s'", nb);
   /* Abort after 0 frames: nothing at all. */
   snprintf(path, sizeof path, "%s/empty.mkv", dir);
-  snprintf(part, sizeof part, "%s.part", path);
   o = options(path);
   CHECK_OK(write_video(&o, 64, 64, 1, 0, 0, &err), &err);
-  CHECK(!file_exists(path) && !file_exists(part));
+  CHECK(!file_exists(path) && test_temps_left(path) == 0);
   /* Finish with 0 frames is an error and also leaves nothing. */
   CHECK(write_video(&o, 64, 64, 1, 0, 1, &err) == DAYBAKE_E_INVALID);
-  CHECK(!file_exists(path) && !file_exists(part));
+  CHECK(!file_exists(path) && test_temps_left(path) == 0);
   /* Destroyed mid-way without finish/abort: the partial file goes. */
   daybake_sink *sink = NULL;
   CHECK_OK(daybake_sink_video_open(&o, &sink, &err), &err);
@@ -210,7 +208,7 @@ static void test_abort(const char *dir) {
   CHECK(daybake_sink_add_frame(sink, &g, NULL, &err) == DAYBAKE_E_INVALID);
   daybake_sink_free(sink);
   free(px);
-  CHECK(!file_exists(path) && !file_exists(part));
+  CHECK(!file_exists(path) && test_temps_left(path) == 0);
 }
 
 static void test_open_errors(const char *dir) {
@@ -241,8 +239,8 @@ static void test_open_errors(const char *dir) {
   o.fps = -5;
   CHECK(daybake_sink_video_open(&o, &sink, &err) == DAYBAKE_E_INVALID);
   CHECK(!file_exists(path));
-  snprintf(path, sizeof path, "%s/bad.mp4.part", dir);
-  CHECK(!file_exists(path));
+  snprintf(path, sizeof path, "%s/bad.mp4", dir);
+  CHECK(test_temps_left(path) == 0);
 }
 
 static void test_overlay(const char *dir) {

@@ -32,5 +32,5 @@ rc=$?
 set -e
 [ "$rc" != 0 ] || fail "bake succeeded with \$OCIO pointing at a missing file"
 grep -q "nowhere.ocio" "$t/stderr_env.txt" || fail "error does not name \$OCIO's file: $(cat "$t/stderr_env.txt")"
-[ ! -e "$t/env/preview.mp4" ] && [ ! -e "$t/env/preview.mp4.part" ] || fail "a failed bake left a video behind"
+[ ! -e "$t/env/preview.mp4" ] && ! ls "$t"/env/preview.mp4.*.tmp >/dev/null 2>&1 || fail "a failed bake left a video behind"
 echo "ok: $n frames; overlay only in the video; tags follow the colour space; \$OCIO honoured"
