@@ -126,7 +126,9 @@ daybake_status daybake_sink_atlas_open(const daybake_stack_options *opt, daybake
 /* XXH3-128 of bytes as 32 lowercase hex digits + NUL. */
 void daybake_checksum(const void *data, size_t size, char hex[33]);
 
-/* Decodes an image file (OpenImageIO) in its stored type and checksums its pixels. */
+/* Decodes an image file (OpenImageIO) in its stored type and checksums its pixels. Only a regular
+ * file is opened (never blocking on a FIFO or device), and only images of at most
+ * DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT samples per subimage are decoded. */
 daybake_status daybake_checksum_image_file(const char *path, char hex[33], daybake_error *err);
 
 typedef struct daybake_manifest daybake_manifest;
@@ -154,10 +156,24 @@ typedef struct daybake_verify_report {
    * unreadable (REASON)", for people; cut with a last line "..." when it does not fit. */
   char details[16384];
   int checked;               /* frames that have a file and a checksum (the others are not decoded) */
+  int complete;              /* the manifest's "complete": 1 true, 0 false or absent */
 } daybake_verify_report;
 
+typedef struct daybake_verify_options {
+  int allow_outside;           /* 1: frame files may be absolute, contain "..", be symlinks or lie
+                                  outside the manifest's folder; 0 (default): such entries are
+                                  reported unreadable and never opened */
+  long long max_image_samples; /* per decoded subimage; 0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT */
+  long long max_manifest_bytes;/* 0 = 256 MiB */
+} daybake_verify_options;
+
 /* Recomputes every frame's checksum. Returns OK when all match, DAYBAKE_E_MISMATCH when some
- * differ or are missing (report says which), another status when the manifest is unreadable. */
+ * differ or are missing (report says which), another status when the manifest is unreadable.
+ * Only regular files are read (a FIFO or device is refused, not waited on). report->complete
+ * says whether the manifest says the bake finished. opt NULL = defaults. */
+daybake_status daybake_verify_with(const char *manifest_path, const daybake_verify_options *opt,
+                                   daybake_verify_report *report, daybake_error *err);
+/* daybake_verify_with(manifest_path, NULL, report, err). */
 daybake_status daybake_verify(const char *manifest_path, daybake_verify_report *report,
                               daybake_error *err);
 

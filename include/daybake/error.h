@@ -22,6 +22,13 @@ typedef enum daybake_status {
 
 #define DAYBAKE_ERROR_MESSAGE_MAX 1024
 
+/* Limits on what an input may declare, checked before anything is allocated for it; each can be
+ * raised by its caller (options below, CLI flags --max-image-samples and --max-frames).
+ * Image size: width x height of any image read (heightmaps, frames verify decodes) or written as
+ * one canvas (the atlas); the default admits 16384 x 16384. Frame count: frames of one day. */
+#define DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT (16384LL * 16384LL)
+#define DAYBAKE_MAX_FRAMES_DEFAULT 100000
+
 typedef struct daybake_error {
   daybake_status status;
   char message[DAYBAKE_ERROR_MESSAGE_MAX]; /* "" when status is DAYBAKE_OK */

@@ -124,6 +124,8 @@ typedef struct daybake_bake_options {
   void (*progress)(void *user, const daybake_bake_progress *p);
   void (*notice)(void *user, const char *text); /* models chosen, warnings: for the CLI to print */
   void *user;
+  long long max_image_samples;        /* 0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT (heightmap, atlas) */
+  int max_frames;                     /* 0 = DAYBAKE_MAX_FRAMES_DEFAULT (frames of the day) */
 } daybake_bake_options;
 
 void daybake_bake_options_default(daybake_bake_options *opt);

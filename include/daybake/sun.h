@@ -117,6 +117,8 @@ typedef struct daybake_span {
   daybake_time_spec start, end;
   double step_minutes; /* > 0: frames at start + k*step while <= end (end itself only if hit) */
   int frames;          /* > 0 (and step_minutes == 0): N frames evenly spaced, start and end included */
+  int max_frames;      /* frame count allowed (step or frames), checked before allocation;
+                          0 = DAYBAKE_MAX_FRAMES_DEFAULT */
 } daybake_span;
 
 typedef struct daybake_sun_frame {

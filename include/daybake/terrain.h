@@ -53,6 +53,8 @@ typedef struct daybake_terrain_options {
                             sample (i + width, j) would equal (i, j) up to rounding: for
                             terrain.edge = wrap.
                             0 (default) = not periodic; its bytes are those of earlier versions */
+  long long max_samples; /* files: width x height allowed, checked from the header before any
+                            allocation; 0 (default) = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT */
 } daybake_terrain_options;
 
 /* Fills defaults: cell_size 30, cell_size_y 0, height_scale 1, height_offset 0, no nodata, FILL,

@@ -110,7 +110,7 @@ int bench_models(int argc, char **argv) {
   if (s != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 2; }
 
   daybake_heightmap hm = {0};
-  if ((s = scene_load_terrain(sc, &hm, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 1; }
+  if ((s = scene_load_terrain(sc, 0, &hm, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 1; }
   daybake_site site;
   scene_site(sc, &site);
   daybake_date date;

@@ -59,7 +59,7 @@ static void on_notice(void *user, const char *text) {
 
 static void bake_usage(FILE *f) {
   fputs("usage: daybake bake [PRESET.ini] [--set section.key=value]... [--out DIR] [--frames A:B]\n"
-        "                    [--threads N] [--quiet]\n"
+        "                    [--threads N] [--max-image-samples N] [--max-frames N] [--quiet]\n"
         "       daybake bake --keys\n"
         "\n"
         "Bakes a day of lightmaps. Without a preset, bakes the built-in default scene\n"
@@ -70,6 +70,8 @@ static void bake_usage(FILE *f) {
         "  --frames A:B             bake only frame indices A to B inclusive; the manifest,\n"
         "                           video and texture arrays get the suffix _AAAA-BBBB\n"
         "  --threads N              worker threads (default: all cores)\n"
+        "  --max-image-samples N    largest heightmap or atlas, width x height (default 268435456)\n"
+        "  --max-frames N           most frames a day may have (default 100000)\n"
         "  --quiet                  print nothing but errors and warnings\n"
         "  --keys                   print every preset key with its type, default and unit\n", f);
 }
@@ -108,7 +110,8 @@ static int exit_code(daybake_status s) {
 
 int cmd_bake(int argc, char **argv) {
   const char *preset = NULL, *out = NULL;
-  int first = -1, last = -1, threads = 0, quiet = 0;
+  int first = -1, last = -1, threads = 0, quiet = 0, max_frames = 0;
+  double max_samples = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
   int nsets = 0;
   if (!sets) { cli_error("out of memory"); return 1; }
@@ -118,7 +121,12 @@ int cmd_bake(int argc, char **argv) {
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) { bake_usage(stdout); free(sets); return 0; }
     else if (!strcmp(a, "--keys")) { print_keys(); free(sets); return 0; }
     else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
-    else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--frames") || !strcmp(a, "--threads")) {
+    else if (!strcmp(a, "--max-image-samples") || !strcmp(a, "--max-frames")) {
+      int bad = !val || (a[6] == 'i' ? cli_parse_double(val, &max_samples) != 0 || max_samples < 1 || max_samples > 1e15
+                                     : cli_parse_int(val, &max_frames) != 0 || max_frames < 1);
+      if (bad) { cli_error("bake: %s: '%s' is not a positive count", a, val ? val : ""); free(sets); return 2; }
+      i++;
+    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--frames") || !strcmp(a, "--threads")) {
       if (!val) { cli_error("bake: %s needs a value", a); free(sets); return 2; }
       i++;
       if (!strcmp(a, "--set")) sets[nsets++] = val;
@@ -161,6 +169,8 @@ int cmd_bake(int argc, char **argv) {
   opt.first_frame = first;
   opt.last_frame = last;
   opt.threads = threads;
+  opt.max_image_samples = (long long)max_samples;
+  opt.max_frames = max_frames;
   opt.out_dir = out;
   opt.cancel = &bake_cancel;
   opt.progress = on_progress;

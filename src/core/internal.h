@@ -61,12 +61,18 @@ daybake_status db_write_file_atomic(const char *path, const void *data, size_t s
 daybake_status db_open_regular(const char *path, int nofollow, long long max_bytes, int *fd, long long *size,
                                daybake_error *err);
 
-/* The output folder's advisory lock: DIR/.daybake.lock, flock()ed and holding the holder's PID.
- * A second caller is refused with a message naming that PID. unlock with remove_file drops the
- * lock file too (for a bake that leaves the folder as it found it). */
+/* The output folder's advisory lock on frames first..last of the day: DIR/.daybake.lock, whose
+ * byte ranges are locked per frame, so bakes of disjoint --frames ranges share a folder. An
+ * overlapping caller is refused with a message naming the holder's PID. unlock with remove_file
+ * drops the lock file too when nobody else holds a part of it. */
 #define DB_LOCK_NAME ".daybake.lock"
-daybake_status db_folder_lock(const char *dir, int *fd, daybake_error *err);
+daybake_status db_folder_lock(const char *dir, int first, int last, int *fd, daybake_error *err);
 void db_folder_unlock(const char *dir, int fd, int remove_file);
+
+/* 1 when path ends in ext, ignoring ASCII case (".PNG" is ".png"): every extension test uses it. */
+int db_has_ext(const char *path, const char *ext);
+/* 1 when path has a ".." component (would leave the folder it is relative to). */
+int db_has_dotdot(const char *path);
 
 /* mkdir -p for the folder part of path (everything before the last '/'). */
 daybake_status db_mkdir_parents(const char *path, daybake_error *err);

@@ -11,7 +11,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -135,10 +134,24 @@ daybake_status db_open_regular(const char *path, int nofollow, long long max_byt
   return DAYBAKE_OK;
 }
 
-/* The lock file is never removed while a bake could want it, except by its holder when the bake
- * leaves nothing behind; a waiter that locked a file unlinked meanwhile notices (the name no
- * longer leads to its inode) and tries again. */
-daybake_status db_folder_lock(const char *dir, int *fd_out, daybake_error *err) {
+/* Byte-range locks (open file description locks: per open, so two bakes in one process exclude
+ * each other too) on DIR/.daybake.lock, one 16-byte slot per frame of the day: bakes of disjoint
+ * --frames ranges share a folder, overlapping ones do not. Each holder writes its PID into the
+ * first slot of its range, where a refused bake reads it back. The file is removed only by a
+ * holder that can then lock all of it (nobody else holds a part); a bake that locked a file
+ * removed meanwhile notices (the name no longer leads to its inode) and tries again. */
+#define LOCK_SLOT 16
+
+static int lock_range(int fd, short type, long long first, long long last, int cmd, struct flock *fl) {
+  memset(fl, 0, sizeof *fl);
+  fl->l_type = type;
+  fl->l_whence = SEEK_SET;
+  fl->l_start = (off_t)(first * LOCK_SLOT);
+  fl->l_len = last < 0 ? 0 : (off_t)((last - first + 1) * LOCK_SLOT);
+  return fcntl(fd, cmd, fl);
+}
+
+daybake_status db_folder_lock(const char *dir, int first, int last, int *fd_out, daybake_error *err) {
   *fd_out = -1;
   char path[4200];
   int n = snprintf(path, sizeof path, "%s/%s", dir, DB_LOCK_NAME);
@@ -151,25 +164,30 @@ daybake_status db_folder_lock(const char *dir, int *fd_out, daybake_error *err) 
       close(fd);
       return db_fail(err, DAYBAKE_E_IO, "%s: the lock file is not a regular file (refused)", path);
     }
-    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    struct flock fl;
+    if (lock_range(fd, F_WRLCK, first, last, F_OFD_SETLK, &fl) != 0) {
       int e = errno;
-      char pid[32] = "";
-      ssize_t got = pread(fd, pid, sizeof pid - 1, 0);
+      char pid[LOCK_SLOT + 1] = "";
+      if ((e == EAGAIN || e == EACCES) && lock_range(fd, F_WRLCK, first, last, F_OFD_GETLK, &fl) == 0 &&
+          fl.l_type != F_UNLCK) {
+        ssize_t got = pread(fd, pid, LOCK_SLOT, fl.l_start);
+        pid[got > 0 ? got : 0] = 0;
+        pid[strcspn(pid, " \r\n")] = 0;
+      }
       close(fd);
-      if (e != EWOULDBLOCK) return db_fail(err, DAYBAKE_E_IO, "%s: cannot lock: %s", path, strerror(e));
-      pid[got > 0 ? got : 0] = 0;
-      pid[strcspn(pid, "\r\n")] = 0;
-      return db_fail(err, DAYBAKE_E_IO, "%s: another bake (process %s) is writing into this folder; wait for it or "
-                     "choose another --out", dir, pid[0] ? pid : "of unknown id");
+      if (e != EAGAIN && e != EACCES) return db_fail(err, DAYBAKE_E_IO, "%s: cannot lock: %s", path, strerror(e));
+      return db_fail(err, DAYBAKE_E_IO,
+                     "%s: another bake (process %s) is writing frames %d:%d or some of them into this folder; "
+                     "wait for it or choose another --out", dir, pid[0] ? pid : "of unknown id", first, last);
     }
     if (stat(path, &now) != 0 || now.st_ino != st.st_ino || now.st_dev != st.st_dev) {
       close(fd); /* removed by its last holder after we opened it: lock the new one */
       continue;
     }
-    char pid[32];
-    int len = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
-    if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)len, 0) != len) {
-      /* the lock holds anyway; only the message a waiter prints loses the id */
+    char pid[LOCK_SLOT + 1];
+    snprintf(pid, sizeof pid, "%-15ld\n", (long)getpid());
+    if (pwrite(fd, pid, LOCK_SLOT, (off_t)first * LOCK_SLOT) != LOCK_SLOT) {
+      /* the lock holds anyway; only the message a refused bake prints loses the id */
     }
     *fd_out = fd;
     return DAYBAKE_OK;
@@ -179,10 +197,11 @@ daybake_status db_folder_lock(const char *dir, int *fd_out, daybake_error *err) 
 
 void db_folder_unlock(const char *dir, int fd, int remove_file) {
   if (fd < 0) return;
-  if (remove_file) {
+  struct flock fl;
+  if (remove_file && lock_range(fd, F_WRLCK, 0, -1, F_OFD_SETLK, &fl) == 0) {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, DB_LOCK_NAME);
-    unlink(path); /* while still holding it, so no waiter is left with a stale inode unnoticed */
+    unlink(path); /* still locked whole: nobody else holds a part of it */
   }
   close(fd);
 }

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -38,6 +39,17 @@ double db_wrap360(double deg) {
   if (r < 0) r += 360.0;
   if (r >= 360.0) r = 0.0; /* fmod of a tiny negative can round up to 360 */
   return r;
+}
+
+int db_has_ext(const char *path, const char *ext) {
+  size_t n = strlen(path), m = strlen(ext);
+  return n > m && strcasecmp(path + n - m, ext) == 0;
+}
+
+int db_has_dotdot(const char *path) {
+  for (const char *p = path; (p = strstr(p, "..")) != NULL; p += 2)
+    if ((p == path || p[-1] == '/') && (p[2] == 0 || p[2] == '/')) return 1;
+  return 0;
 }
 
 daybake_status db_mkdir_p(const char *path, daybake_error *err) {

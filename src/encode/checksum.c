@@ -2,6 +2,7 @@
  * manifest and `daybake verify` agree whatever the container, compression or host. */
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <xxhash.h>
 
 #include "core/internal.h"
@@ -69,14 +70,23 @@ static int hash_subimage(void *ctx, int subimage, const db_image *im) {
 
 /* Subimages are hashed one after the other as one stream, so a single-image file's checksum is
  * that of its only image. */
-daybake_status daybake_checksum_image_file(const char *path, char hex[33], daybake_error *err) {
+daybake_status db_checksum_image_file(const char *path, int nofollow, long long max_samples, char hex[33],
+                                      daybake_error *err) {
   hex[0] = 0;
+  int fd = -1;
+  daybake_status s = db_open_regular(path, nofollow, 0, &fd, NULL, err);
+  if (s != DAYBAKE_OK) return s;
   file_hash fh;
   fh.st = XXH3_createState();
-  if (!fh.st) return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot allocate the hash state", path);
+  if (!fh.st) { close(fd); return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot allocate the hash state", path); }
   XXH3_128bits_reset(fh.st);
-  daybake_status s = db_image_read(path, hash_subimage, &fh, err);
+  s = db_image_read_fd(path, fd, max_samples, hash_subimage, &fh, err);
+  close(fd);
   if (s == DAYBAKE_OK) hash_hex(XXH3_128bits_digest(fh.st), hex);
   XXH3_freeState(fh.st);
   return s;
+}
+
+daybake_status daybake_checksum_image_file(const char *path, char hex[33], daybake_error *err) {
+  return db_checksum_image_file(path, 0, 0, hex, err);
 }

@@ -38,6 +38,11 @@ int db_frame_attrs(const daybake_frame_info *info, const char *colorspace, db_im
  * definition in encode.h), whatever the host byte order. */
 void db_checksum_pixels(const void *data, size_t count, size_t elem_size, char hex[33]);
 
+/* daybake_checksum_image_file with verify's rules: nofollow refuses a symlink, max_samples bounds
+ * each subimage (0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT). */
+daybake_status db_checksum_image_file(const char *path, int nofollow, long long max_samples, char hex[33],
+                                      daybake_error *err);
+
 /* The file part of a path. */
 const char *db_path_basename(const char *path);
 

@@ -141,9 +141,24 @@ daybake_status write_images(const char *format_path, const char *write_path, OII
   return DAYBAKE_OK;
 }
 
-daybake_status read_images(const char *path, db_image_visitor visit, void *ctx, daybake_error *err) {
-  auto in = OIIO::ImageInput::open(path);
+// Errors a reader posts stay in its own error slot (in->geterror) or OIIO's per-thread one, which
+// is drained into our message: nothing is printed, no process-wide handler is installed.
+daybake_status read_images(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
+                           daybake_error *err) {
+  std::unique_ptr<OIIO::ImageInput> in;
+  if (fd >= 0) {
+    in = OIIO::ImageInput::create(path);
+    std::string via = "/proc/self/fd/" + std::to_string(fd);
+    OIIO::ImageSpec spec;
+    if (in && !in->open(via, spec)) {
+      std::string msg = in->geterror();
+      return fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot read image: " + msg + OIIO::geterror());
+    }
+  } else {
+    in = OIIO::ImageInput::open(path);
+  }
   if (!in) return fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot read image: " + OIIO::geterror());
+  long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   std::vector<unsigned char> buf;
   for (int sub = 0; in->seek_subimage(sub, 0); sub++) {
     const OIIO::ImageSpec &spec = in->spec();
@@ -152,6 +167,12 @@ daybake_status read_images(const char *path, db_image_visitor visit, void *ctx, 
       return fail(err, DAYBAKE_E_FORMAT, std::string(path) + ": unsupported pixel type " + spec.format.c_str());
     }
     if (spec.depth > 1 || spec.deep) return fail(err, DAYBAKE_E_FORMAT, std::string(path) + ": volume or deep image");
+    if ((double)spec.width * (double)spec.height > (double)limit || spec.width < 0 || spec.height < 0) {
+      return fail(err, DAYBAKE_E_INVALID, std::string(path) + ": subimage " + std::to_string(sub) + " declares " +
+                                              std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+                                              " samples, more than the image size limit of " + std::to_string(limit) +
+                                              " (--max-image-samples)");
+    }
     im.width = spec.width;
     im.height = spec.height;
     im.channels = spec.nchannels;
@@ -227,8 +248,13 @@ daybake_status db_image_write_atomic(const char *path, const db_image *images, i
 }
 
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err) {
+  return db_image_read_fd(path, -1, 0, visit, ctx, err);
+}
+
+daybake_status db_image_read_fd(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
+                                daybake_error *err) {
   try {
-    return read_images(path, visit, ctx, err);
+    return read_images(path, fd, max_samples, visit, ctx, err);
   } catch (const std::exception &e) {
     return fail(err, DAYBAKE_E_IO, std::string(path) + ": OpenImageIO: " + e.what());
   } catch (...) {

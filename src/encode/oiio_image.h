@@ -50,8 +50,14 @@ daybake_status db_image_write_atomic(const char *path, const db_image *images, i
  * float in host byte order), width x height x channels. Return non-zero to stop. */
 typedef int (*db_image_visitor)(void *ctx, int subimage, const db_image *image);
 
-/* Reads every subimage of `path` in its stored type and hands it to `visit`. */
+/* Reads every subimage of `path` in its stored type and hands it to `visit`; a subimage declaring
+ * more than DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT samples is refused before any pixel is allocated. */
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err);
+/* The same from `fd`, already open on a regular file (db_open_regular): OIIO reads it through
+ * /proc/self/fd, so the file checked is the file decoded; the reader is chosen by `path`'s
+ * extension. max_samples 0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT. */
+daybake_status db_image_read_fd(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
+                                daybake_error *err);
 
 /* 1 when OpenImageIO can write files with this name's extension. */
 int db_image_format_supported(const char *path);

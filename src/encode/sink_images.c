@@ -48,12 +48,9 @@ static daybake_status pattern_check(const char *pattern, daybake_error *err) {
                    pattern, conversions);
   if (pattern[0] == '/')
     return db_fail(err, DAYBAKE_E_INVALID, "images pattern '%s': must be relative to the output folder", pattern);
+  if (db_has_dotdot(pattern))
+    return db_fail(err, DAYBAKE_E_INVALID, "images pattern '%s': a '..' would leave the output folder", pattern);
   return DAYBAKE_OK;
-}
-
-static int has_ext(const char *path, const char *ext) {
-  size_t n = strlen(path), m = strlen(ext);
-  return n > m && strcasecmp(path + n - m, ext) == 0;
 }
 
 static daybake_status sink_images_add_frame(void *self, const daybake_frame *frame, daybake_frame_record *record,
@@ -133,14 +130,14 @@ daybake_status daybake_sink_images_open(const daybake_image_options *opt, daybak
   image_format format;
   const char *default_space;
   db_pixel_type type;
-  if (has_ext(opt->pattern, ".exr")) {
+  if (db_has_ext(opt->pattern, ".exr")) {
     format = FORMAT_EXR;
     default_space = DAYBAKE_CS_LINEAR;
     if (opt->bits == 0 || opt->bits == 16) type = DB_PIXEL_HALF;
     else if (opt->bits == 32) type = DB_PIXEL_FLOAT;
     else return db_fail(err, DAYBAKE_E_INVALID, "images bits %d: EXR stores 16 (half) or 32 (float)", opt->bits);
-  } else if (has_ext(opt->pattern, ".png") || has_ext(opt->pattern, ".tif") || has_ext(opt->pattern, ".tiff")) {
-    format = has_ext(opt->pattern, ".png") ? FORMAT_PNG : FORMAT_TIFF;
+  } else if (db_has_ext(opt->pattern, ".png") || db_has_ext(opt->pattern, ".tif") || db_has_ext(opt->pattern, ".tiff")) {
+    format = db_has_ext(opt->pattern, ".png") ? FORMAT_PNG : FORMAT_TIFF;
     default_space = DAYBAKE_CS_SRGB;
     if (opt->bits == 0 || opt->bits == 8) type = DB_PIXEL_U8;
     else if (opt->bits == 16) type = DB_PIXEL_U16;
@@ -159,8 +156,8 @@ daybake_status daybake_sink_images_open(const daybake_image_options *opt, daybak
   strcpy(s->pattern, opt->pattern);
   s->format = format;
   s->type = type;
-  if ((st = db_sink_color_open(&s->color, opt->color, opt->colorspace, default_space, "images", err)) != DAYBAKE_OK ||
-      (dir[0] && (st = db_mkdir_p(dir, err)) != DAYBAKE_OK)) {
+  /* folders are made with each frame, so opening the sink (validation) touches no disk */
+  if ((st = db_sink_color_open(&s->color, opt->color, opt->colorspace, default_space, "images", err)) != DAYBAKE_OK) {
     sink_images_destroy(s);
     return st;
   }

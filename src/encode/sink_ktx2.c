@@ -110,7 +110,10 @@ static void close_level_files(sink_ktx2 *s, int remove_them) {
   }
 }
 
+/* The folder is made here, not at open, so that opening a sink (validation) touches no disk. */
 static daybake_status sink_ktx2_start(sink_ktx2 *s, const daybake_frame *frame, daybake_error *err) {
+  daybake_status made = db_mkdir_parents(s->path, err);
+  if (made != DAYBAKE_OK) return made;
   s->width = frame->width;
   s->height = frame->height;
   s->in_channels = frame->channels;
@@ -399,7 +402,6 @@ daybake_status daybake_sink_ktx2_open(const daybake_ktx2_options *opt, daybake_s
   daybake_status st = db_sink_color_open(&s->color, opt->color, opt->colorspace, def, "texture_array", err);
   if (st == DAYBAKE_OK && s->auto_format && !(opt->colorspace && *opt->colorspace))
     st = db_sink_color_open(&s->color_linear, opt->color, NULL, DAYBAKE_CS_LINEAR, "texture_array", err);
-  if (st == DAYBAKE_OK) st = db_mkdir_parents(opt->path, err);
   if (st != DAYBAKE_OK) { sink_ktx2_destroy(s); return st; }
   *out = daybake_sink_new(&sink_ktx2_ops, s, err);
   if (!*out) { sink_ktx2_destroy(s); return DAYBAKE_E_NOMEM; }

@@ -36,11 +36,6 @@ typedef struct sink_stack {
   uint8_t *canvas, *cell;
 } sink_stack;
 
-static int has_ext(const char *path, const char *ext) {
-  size_t n = strlen(path), m = strlen(ext);
-  return n > m && strcasecmp(path + n - m, ext) == 0;
-}
-
 /* Near-square: the fewest columns c with c*c >= n, then as many rows as needed. */
 static void atlas_grid(int n, int *columns, int *rows) {
   int c = (int)ceil(sqrt((double)n));
@@ -73,7 +68,10 @@ static daybake_status stack_remember(sink_stack *s, const daybake_frame *frame, 
   return DAYBAKE_OK;
 }
 
+/* The folder is made here, not at open, so that opening a sink (validation) touches no disk. */
 static daybake_status stack_first_frame(sink_stack *s, const daybake_frame *frame, daybake_error *err) {
+  daybake_status made = db_mkdir_parents(s->path, err);
+  if (made != DAYBAKE_OK) return made;
   s->width = frame->width;
   s->height = frame->height;
   s->channels = frame->channels;
@@ -215,9 +213,9 @@ static daybake_status stack_open(const daybake_stack_options *opt, int atlas, da
   *out = NULL;
   if (!opt || !opt->path || !*opt->path) return db_fail(err, DAYBAKE_E_INVALID, "%s: no path given", kind);
   if (strlen(opt->path) >= 4096) return db_fail(err, DAYBAKE_E_INVALID, "%s: path too long", kind);
-  if (atlas && !(has_ext(opt->path, ".png") || has_ext(opt->path, ".tif") || has_ext(opt->path, ".tiff")))
+  if (atlas && !(db_has_ext(opt->path, ".png") || db_has_ext(opt->path, ".tif") || db_has_ext(opt->path, ".tiff")))
     return db_fail(err, DAYBAKE_E_INVALID, "%s: an atlas is a .png (or .tif) image", opt->path);
-  if (!atlas && !has_ext(opt->path, ".exr"))
+  if (!atlas && !db_has_ext(opt->path, ".exr"))
     return db_fail(err, DAYBAKE_E_INVALID, "%s: a multi-subimage stack is an .exr file", opt->path);
   if (atlas && (opt->frames < 1 || opt->frames > 100000))
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frames %d (the atlas needs the frame count, 1..100000)", opt->path,
@@ -232,7 +230,6 @@ static daybake_status stack_open(const daybake_stack_options *opt, int atlas, da
   if (atlas) atlas_grid(s->frames_expected, &s->columns, &s->rows);
   daybake_status st = db_sink_color_open(&s->color, opt->color, opt->colorspace,
                                          atlas ? DAYBAKE_CS_SRGB : DAYBAKE_CS_LINEAR, kind, err);
-  if (st == DAYBAKE_OK) st = db_mkdir_parents(opt->path, err);
   if (st != DAYBAKE_OK) { sink_stack_destroy(s); return st; }
   *out = daybake_sink_new(atlas ? &sink_atlas_ops : &sink_exr_layers_ops, s, err);
   if (!*out) { sink_stack_destroy(s); return DAYBAKE_E_NOMEM; }

@@ -1,24 +1,34 @@
 /* `daybake verify`: re-decodes every frame file a manifest lists and compares checksums, so a
  * user can tell whether a baked set on disk is still exactly what was baked. */
+#define _XOPEN_SOURCE 700 /* realpath, fdopen under -std=c11 */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <limits.h>
+#include <unistd.h>
 
 #include "core/internal.h"
 #include "daybake/encode.h"
+#include "encode/encode_internal.h"
 #include "encode/json_reader.h"
 
-static daybake_status read_text(const char *path, char **out, size_t *len, daybake_error *err) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return db_fail(err, DAYBAKE_E_IO, "%s: cannot open: %s", path, strerror(errno));
-  struct stat st;
-  if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-    fclose(f);
-    return db_fail(err, DAYBAKE_E_IO, "%s: not a regular file", path);
+#define MANIFEST_MAX_BYTES_DEFAULT (256LL << 20)
+
+/* A FIFO or device as the manifest is refused, not waited on; its size is bounded before the
+ * buffer is allocated. */
+static daybake_status read_text(const char *path, long long max_bytes, char **out, size_t *len, daybake_error *err) {
+  int fd = -1;
+  long long size = 0;
+  daybake_status s = db_open_regular(path, 0, max_bytes, &fd, &size, err);
+  if (s != DAYBAKE_OK) {
+    if (s == DAYBAKE_E_INVALID) db_fail_prefix(err, "manifest size limit (max_manifest_bytes): ");
+    return s;
   }
-  size_t n = (size_t)st.st_size;
+  FILE *f = fdopen(fd, "rb");
+  if (!f) { close(fd); return db_fail(err, DAYBAKE_E_IO, "%s: cannot open: %s", path, strerror(errno)); }
+  size_t n = (size_t)size;
   char *buf = db_alloc(n + 1, 1, err);
   if (!buf) { fclose(f); return DAYBAKE_E_NOMEM; }
   size_t got = fread(buf, 1, n, f);
@@ -58,11 +68,32 @@ static int is_hex32(const char *s) {
   return 1;
 }
 
+/* Why verify will not open `file` (a name from the manifest), or NULL: it must stay inside the
+ * manifest's folder `base_real` (a resolved path) unless the caller allows more. */
+static const char *outside_reason(const char *file, const char *path, const char *base_real) {
+  if (file[0] == '/') return "an absolute path (refused; --allow-outside reads it)";
+  if (db_has_dotdot(file)) return "a path with '..' (refused; --allow-outside reads it)";
+  char real[PATH_MAX];
+  if (!realpath(path, real)) return NULL; /* missing: reported as such when opened */
+  size_t n = strlen(base_real);
+  if (strncmp(real, base_real, n) != 0 || (real[n] != '/' && real[n] != 0))
+    return "outside the manifest's folder through a symlink (refused; --allow-outside reads it)";
+  return NULL;
+}
+
 daybake_status daybake_verify(const char *manifest_path, daybake_verify_report *report, daybake_error *err) {
+  return daybake_verify_with(manifest_path, NULL, report, err);
+}
+
+daybake_status daybake_verify_with(const char *manifest_path, const daybake_verify_options *opt,
+                                   daybake_verify_report *report, daybake_error *err) {
+  daybake_verify_options o = {0};
+  if (opt) o = *opt;
   memset(report, 0, sizeof *report);
   char *text = NULL;
   size_t len = 0;
-  daybake_status s = read_text(manifest_path, &text, &len, err);
+  daybake_status s = read_text(manifest_path, o.max_manifest_bytes > 0 ? o.max_manifest_bytes : MANIFEST_MAX_BYTES_DEFAULT,
+                               &text, &len, err);
   if (s != DAYBAKE_OK) return s;
   db_json *root = NULL;
   s = db_json_parse(text, len, manifest_path, &root, err);
@@ -83,6 +114,13 @@ daybake_status daybake_verify(const char *manifest_path, daybake_verify_report *
     memcpy(base, manifest_path, n);
     base[n] = 0;
   }
+  char base_real[PATH_MAX];
+  if (!realpath(base[0] ? base : ".", base_real)) {
+    db_json_free(root);
+    return db_fail(err, DAYBAKE_E_IO, "%s: cannot resolve its folder: %s", manifest_path, strerror(errno));
+  }
+  const db_json *complete = db_json_member(root, "complete");
+  report->complete = complete && complete->type == DB_JSON_TRUE;
   /* the whole manifest is checked before any file is decoded, so a malformed entry is an input
    * error (exit 2) and not a half-done verification */
   for (size_t i = 0; i < frames->count; i++) {
@@ -117,7 +155,9 @@ daybake_status daybake_verify(const char *manifest_path, daybake_verify_report *
     else snprintf(path, sizeof path, "%s%s", base, file->string);
     char hex[33];
     daybake_error ferr = {0};
-    if (daybake_checksum_image_file(path, hex, &ferr) != DAYBAKE_OK) {
+    const char *refused = o.allow_outside ? NULL : outside_reason(file->string, path, base_real);
+    if (refused) db_fail(&ferr, DAYBAKE_E_IO, "%s", refused);
+    if (refused || db_checksum_image_file(path, !o.allow_outside, o.max_image_samples, hex, &ferr) != DAYBAKE_OK) {
       report->missing++;
       report_bad(report, index, file->string);
       char why[1200];

@@ -111,14 +111,6 @@ static void color_tags(const char *cs, enum AVColorPrimaries *pri, enum AVColorT
   }
 }
 
-static int ends_with_ci(const char *s, const char *suffix) {
-  size_t n = strlen(s), m = strlen(suffix);
-  if (n < m) return 0;
-  for (size_t i = 0; i < m; i++)
-    if (tolower((unsigned char)s[n - m + i]) != tolower((unsigned char)suffix[i])) return 0;
-  return 1;
-}
-
 static void video_release(video_sink *v) {
   if (v->fmt) {
     if (v->fmt->pb) avio_closep(&v->fmt->pb);
@@ -247,7 +239,9 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
     return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: cannot open encoder %s for %dx%d %s: %s", v->path,
                    v->codec->name, v->enc_w, v->enc_h, av_get_pix_fmt_name(v->pix_fmt), av_err(rc, eb, sizeof eb));
 
-  daybake_status ts = db_temp_open(v->path, &v->part, err);
+  /* the folder too is made here, not at open: opening a sink (validation) touches no disk */
+  daybake_status ts = db_mkdir_parents(v->path, err);
+  if (ts == DAYBAKE_OK) ts = db_temp_open(v->path, &v->part, err);
   if (ts != DAYBAKE_OK) return db_fail_prefix(err, "video: ");
   v->started = 1; /* from here on the temp file exists and must be cleaned up */
   snprintf(v->part_url, sizeof v->part_url, "file:/proc/self/fd/%d", v->part.fd);
@@ -430,9 +424,9 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
   const char *path = opt->path;
   video_codec kind;
   const char *muxer;
-  if (ends_with_ci(path, ".mp4")) { kind = VC_H264; muxer = "mp4"; }
-  else if (ends_with_ci(path, ".mkv")) { kind = VC_FFV1; muxer = "matroska"; }
-  else if (ends_with_ci(path, ".mov")) { kind = VC_PRORES; muxer = "mov"; }
+  if (db_has_ext(path, ".mp4")) { kind = VC_H264; muxer = "mp4"; }
+  else if (db_has_ext(path, ".mkv")) { kind = VC_FFV1; muxer = "matroska"; }
+  else if (db_has_ext(path, ".mov")) { kind = VC_PRORES; muxer = "mov"; }
   else return db_fail(err, DAYBAKE_E_INVALID, "video '%s': unknown container (use .mp4, .mkv or .mov)", path);
   if (opt->codec && *opt->codec) {
     int found = 0;
@@ -496,7 +490,6 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
     return s;
   }
   if (daybake_color_processor_is_noop(v->proc)) { daybake_color_processor_free(v->proc); v->proc = NULL; }
-  if ((s = db_mkdir_parents(path, err)) != DAYBAKE_OK) { video_destroy(v); return s; }
 
   *out = daybake_sink_new(&video_ops, v, err);
   if (!*out) { video_destroy(v); return err ? err->status : DAYBAKE_E_NOMEM; }

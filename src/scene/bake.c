@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -49,7 +50,8 @@ static void notice(const daybake_bake_options *opt, const char *fmt, ...) {
   opt->notice(opt->user, buf);
 }
 
-daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm, daybake_error *err) {
+daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
+                                  daybake_error *err) {
   daybake_terrain_options to;
   daybake_terrain_options_default(&to);
   to.cell_size = sc->terrain.cell_size;
@@ -59,6 +61,7 @@ daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm
   to.has_nodata = sc->terrain.has_nodata;
   to.nodata = sc->terrain.nodata;
   to.nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
+  to.max_samples = max_samples;
   /* A repeating surface needs a generated map that repeats too, or every tile border is a seam. */
   to.periodic = sc->terrain.edge == DAYBAKE_EDGE_WRAP;
   daybake_status s;
@@ -72,7 +75,7 @@ daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm
   return s;
 }
 
-daybake_status scene_sun_frames(const daybake_scene *sc, daybake_sun_frame **frames, int *count,
+daybake_status scene_sun_frames(const daybake_scene *sc, int max_frames, daybake_sun_frame **frames, int *count,
                                 char *warning, int warning_size, daybake_error *err) {
   daybake_span span;
   memset(&span, 0, sizeof span);
@@ -84,6 +87,7 @@ daybake_status scene_sun_frames(const daybake_scene *sc, daybake_sun_frame **fra
   if ((s = daybake_time_spec_parse(sc->sun.end, &span.end, err)) != DAYBAKE_OK) return db_fail_prefix(err, "sun.end: ");
   span.step_minutes = sc->sun.frames > 0 ? 0 : sc->sun.step;
   span.frames = sc->sun.frames;
+  span.max_frames = max_frames;
   if (sc->sun.mode == DAYBAKE_SUN_KEYFRAMES) {
     s = daybake_sun_frames_keyframes(sc->sun.keyframes, &span, frames, count, err);
     if (s != DAYBAKE_OK) db_fail_prefix(err, "sun.keyframes: ");
@@ -239,14 +243,8 @@ static void range_name(char *dst, size_t size, const char *name, const char *suf
   const char *dot = strrchr(name, '.');
   if (!dot || (slash && dot < slash)) { snprintf(dst, size, "%s%s", name, suffix); return; }
   /* keep double extensions like .atlas.png together */
-  const char *atlas = strstr(name, ".atlas.png");
-  if (atlas && atlas[10] == 0) dot = atlas;
+  if (db_has_ext(name, ".atlas.png")) dot = name + strlen(name) - 10;
   snprintf(dst, size, "%.*s%s%s", (int)(dot - name), name, suffix, dot);
-}
-
-static int ends_with(const char *s, const char *suffix) {
-  size_t n = strlen(s), m = strlen(suffix);
-  return n >= m && strcmp(s + n - m, suffix) == 0;
 }
 
 static daybake_status join_out(char *dst, size_t size, const char *dir, const char *name, daybake_error *err) {
@@ -265,6 +263,10 @@ static daybake_ktx2_format ktx2_format(const char *name, int channels) {
 
 static const char *nonempty(const char *s) { return s && *s ? s : NULL; }
 
+/* A file the bake writes besides the frame images, relative to the output folder, and the key
+ * that names it (for the collision check). */
+typedef struct out_name { const char *key; char name[DAYBAKE_PATH_MAX]; } out_name;
+
 typedef struct bake_state {
   daybake_sink *sinks[MAX_SINKS];
   int nsinks;
@@ -276,6 +278,8 @@ typedef struct bake_state {
   daybake_sun_frame *frames;
   float *vis, *slope, *lm, *svf;
   int atlas_cols, atlas_rows;
+  out_name named[MAX_SINKS + 2];
+  int nnamed;
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -294,21 +298,12 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
                                  const char *suffix, int nframes, bake_state *st, daybake_error *err) {
   daybake_status s;
   char path[DAYBAKE_PATH_MAX * 2];
-  if (sc->output.images[0]) {
-    daybake_image_options io = {0};
-    io.dir = dir;
-    io.pattern = sc->output.images;
-    io.bits = sc->output.image_bits;
-    io.color = st->color;
-    io.colorspace = nonempty(sc->output.image_colorspace);
-    if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
-    st->sinks[st->nsinks++] = st->images;
-  }
   if (sc->output.video[0]) {
     char name[DAYBAKE_PATH_MAX];
     range_name(name, sizeof name, sc->output.video, suffix);
     if ((s = join_out(path, sizeof path, dir, name, err)) != DAYBAKE_OK) return s;
-    if ((s = db_mkdir_parents(path, err)) != DAYBAKE_OK) return s;
+    st->named[st->nnamed] = (out_name){"output.video", ""};
+    snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%s", name);
     daybake_video_options vo = {0};
     vo.path = path;
     vo.codec = strcmp(sc->output.video_codec, "auto") ? nonempty(sc->output.video_codec) : NULL;
@@ -336,9 +331,8 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     char name[DAYBAKE_PATH_MAX];
     range_name(name, sizeof name, tok, suffix);
     if ((s = join_out(path, sizeof path, dir, name, err)) != DAYBAKE_OK) return s;
-    if ((s = db_mkdir_parents(path, err)) != DAYBAKE_OK) return s;
     daybake_sink *k = NULL;
-    if (ends_with(tok, ".ktx2")) {
+    if (db_has_ext(tok, ".ktx2")) {
       daybake_ktx2_options ko = {0};
       ko.path = path;
       ko.format = ktx2_format(sc->output.texture_format, m->channels);
@@ -347,14 +341,14 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
       ko.color = st->color;
       ko.colorspace = nonempty(sc->output.texture_colorspace);
       s = daybake_sink_ktx2_open(&ko, &k, err);
-    } else if (ends_with(tok, ".atlas.png")) {
+    } else if (db_has_ext(tok, ".atlas.png")) {
       daybake_stack_options so = {0};
       so.path = path;
       so.frames = nframes;
       so.color = st->color;
       so.colorspace = nonempty(sc->output.texture_colorspace);
       s = daybake_sink_atlas_open(&so, &k, &st->atlas_cols, &st->atlas_rows, err);
-    } else if (ends_with(tok, ".exr")) {
+    } else if (db_has_ext(tok, ".exr")) {
       daybake_stack_options so = {0};
       so.path = path;
       so.frames = nframes;
@@ -366,8 +360,92 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     }
     if (s != DAYBAKE_OK) return db_fail_prefix(err, "output.texture_array: ");
     st->sinks[st->nsinks++] = k;
+    if (st->nnamed < MAX_SINKS) st->named[st->nnamed++] = (out_name){"output.texture_array", ""};
+    snprintf(st->named[st->nnamed - 1].name, sizeof st->named[0].name, "%s", name);
+  }
+  /* The images sink comes last, so that a sink refusing the first frame (an encoder that cannot
+   * take the size, an atlas that cannot be allocated) does so before any frame file exists. */
+  if (sc->output.images[0]) {
+    daybake_image_options io = {0};
+    io.dir = dir;
+    io.pattern = sc->output.images;
+    io.bits = sc->output.image_bits;
+    io.color = st->color;
+    io.colorspace = nonempty(sc->output.image_colorspace);
+    if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
+    if (st->nsinks >= MAX_SINKS) return db_fail(err, DAYBAKE_E_INVALID, "output: too many files");
+    st->sinks[st->nsinks++] = st->images;
   }
   return DAYBAKE_OK;
+}
+
+/* "a/./b" and "a//b" name the same file as "a/b". */
+static void normal_name(char *dst, size_t size, const char *name) {
+  size_t o = 0;
+  for (const char *p = name; *p && o + 1 < size;) {
+    if (p[0] == '/' && (p[1] == '/' || o == 0)) { p++; continue; }
+    if ((p == name || p[-1] == '/') && p[0] == '.' && (p[1] == '/' || p[1] == 0)) { p += p[1] ? 2 : 1; continue; }
+    dst[o++] = *p++;
+  }
+  dst[o] = 0;
+}
+
+/* Every file the bake will write, checked before the folder is made: two outputs at one name
+ * would overwrite each other and leave a manifest that lies. */
+static daybake_status check_output_names(const daybake_scene *sc, bake_state *st, const char *manifest_name,
+                                         int first, int last, daybake_error *err) {
+  st->named[st->nnamed++] = (out_name){"the manifest", ""};
+  snprintf(st->named[st->nnamed - 1].name, sizeof st->named[0].name, "%s", manifest_name);
+  st->named[st->nnamed++] = (out_name){"the folder lock", DB_LOCK_NAME};
+  char a[DAYBAKE_PATH_MAX], b[DAYBAKE_PATH_MAX];
+  for (int i = 0; i < st->nnamed; i++) {
+    normal_name(a, sizeof a, st->named[i].name);
+    for (int j = i + 1; j < st->nnamed; j++) {
+      normal_name(b, sizeof b, st->named[j].name);
+      if (!strcmp(a, b))
+        return db_fail(err, DAYBAKE_E_INVALID, "%s '%s' and %s '%s' are the same file", st->named[i].key,
+                       st->named[i].name, st->named[j].key, st->named[j].name);
+    }
+    if (!sc->output.images[0]) continue;
+    for (int f = first; f <= last; f++) {
+      char img[DAYBAKE_PATH_MAX];
+      snprintf(img, sizeof img, sc->output.images, f); /* the images sink checked the pattern */
+      normal_name(b, sizeof b, img);
+      if (!strcmp(a, b))
+        return db_fail(err, DAYBAKE_E_INVALID, "%s '%s' is also output.images' file of frame %d", st->named[i].key,
+                       st->named[i].name, f);
+    }
+  }
+  return DAYBAKE_OK;
+}
+
+/* Removes the folders of dir that did not exist before (from the deepest), when a bake that
+ * wrote nothing fails: bad input leaves nothing behind. `existing` is the length of the longest
+ * prefix of dir that existed. */
+static void remove_new_folders(const char *dir, size_t existing) {
+  char buf[DAYBAKE_PATH_MAX];
+  snprintf(buf, sizeof buf, "%s", dir);
+  for (size_t n = strlen(buf); n > existing;) {
+    if (rmdir(buf) != 0) return; /* not empty: something else lives there */
+    while (n > existing && buf[n - 1] != '/') n--;
+    while (n > existing && buf[n - 1] == '/') n--;
+    buf[n] = 0;
+  }
+}
+
+static size_t existing_prefix(const char *dir) {
+  char buf[DAYBAKE_PATH_MAX];
+  snprintf(buf, sizeof buf, "%s", dir);
+  struct stat sb;
+  for (size_t n = strlen(buf); n > 0; n--) {
+    if (buf[n] != 0 && buf[n] != '/') continue;
+    char c = buf[n];
+    buf[n] = 0;
+    int ok = stat(buf, &sb) == 0;
+    buf[n] = c;
+    if (ok) return n;
+  }
+  return 0;
 }
 
 daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options *opt_in,
@@ -384,11 +462,12 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
 
   bake_state st;
   memset(&st, 0, sizeof st);
-  int nframes = 0, done = 0, dir_existed = 1;
+  int nframes = 0, done = 0, dir_existed = 1, lock_fd = -1;
+  size_t dir_existing = 0;
   char dir[DAYBAKE_PATH_MAX];
   char manifest_path[DAYBAKE_PATH_MAX * 2 + 32] = "";
   char warning[512];
-  if ((s = scene_sun_frames(sc, &st.frames, &nframes, warning, sizeof warning, err)) != DAYBAKE_OK) goto fail;
+  if ((s = scene_sun_frames(sc, opt.max_frames, &st.frames, &nframes, warning, sizeof warning, err)) != DAYBAKE_OK) goto fail;
   if (warning[0]) notice(&opt, "warning: %s", warning);
   if (nframes < 1) { s = db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames"); goto fail; }
 
@@ -403,7 +482,7 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   char suffix[64] = "";
   if (ranged) snprintf(suffix, sizeof suffix, "_%04d-%04d", first, last);
 
-  if ((s = scene_load_terrain(sc, &st.hm, err)) != DAYBAKE_OK) goto fail;
+  if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK) goto fail;
   scene_models models;
   scene_decide_models(sc, &st.hm, st.frames, nframes, &models);
   notice(&opt, "refraction %s: %s", models.refraction ? "on" : "off", models.refraction_why);
@@ -443,14 +522,36 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
     goto fail;
   }
 
-  /* Output starts here: everything above was checked without touching the disk. */
   if (opt.out_dir && *opt.out_dir) snprintf(dir, sizeof dir, "%s", opt.out_dir);
   else if (sc->output.dir[0]) snprintf(dir, sizeof dir, "%s", sc->output.dir);
   else snprintf(dir, sizeof dir, "output/%s", sc->name);
+  /* Opening a sink checks its settings (extensions, colour spaces, codecs) without touching the
+   * disk; the frame sizes and names are checked here too, all before the folder is made. */
+  if ((s = open_sinks(sc, &models, dir, suffix, count, &st, err)) != DAYBAKE_OK) goto fail;
+  {
+    char manifest_name[96];
+    snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", suffix);
+    if ((s = check_output_names(sc, &st, manifest_name, first, last, err)) != DAYBAKE_OK) goto fail;
+  }
+  if (st.atlas_cols > 0) {
+    double samples = (double)st.atlas_cols * st.hm.width * (double)st.atlas_rows * st.hm.height;
+    long long limit = opt.max_image_samples > 0 ? opt.max_image_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+    if (samples > (double)limit) {
+      s = db_fail(err, DAYBAKE_E_INVALID,
+                  "output.texture_array: the atlas would be %d x %d frames of %d x %d (%.4g samples), more than the "
+                  "image size limit of %lld samples (--max-image-samples)", st.atlas_cols, st.atlas_rows,
+                  st.hm.width, st.hm.height, samples, limit);
+      goto fail;
+    }
+  }
+
+  /* Output starts here: everything above was checked without touching the disk. */
   struct stat dst;
   dir_existed = stat(dir, &dst) == 0;
-  if ((s = db_mkdir_p(dir, err)) != DAYBAKE_OK) goto fail;
-  if ((s = open_sinks(sc, &models, dir, suffix, count, &st, err)) != DAYBAKE_OK) goto fail_output;
+  dir_existing = existing_prefix(dir);
+  if ((s = db_mkdir_p(dir, err)) != DAYBAKE_OK) { remove_new_folders(dir, dir_existing); goto fail; }
+  /* One bake per frame in a folder: a second one would reuse the frame names and manifest. */
+  if ((s = db_folder_lock(dir, first, last, &lock_fd, err)) != DAYBAKE_OK) goto fail_output;
 
   snprintf(manifest_path, sizeof manifest_path, "%s/manifest%s.json", dir, suffix);
   {
@@ -555,6 +656,7 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   }
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;
+  db_folder_unlock(dir, lock_fd, 0);
   bake_state_free(&st);
   return s;
 
@@ -568,7 +670,8 @@ fail_output:
     st.manifest = NULL;
     if (done == 0) remove(manifest_path);
   }
-  if (done == 0 && !dir_existed) remove(dir); /* only succeeds when the folder is empty */
+  db_folder_unlock(dir, lock_fd, done == 0);
+  if (done == 0 && !dir_existed) remove_new_folders(dir, dir_existing); /* only where empty */
   bake_state_free(&st);
   return s;
 

@@ -16,9 +16,11 @@ typedef struct scene_models {
   char refraction_why[256], curvature_why[256], soft_why[256], atmosphere_why[256], sky_why[256];
 } scene_models;
 
-daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm, daybake_error *err);
+/* max_samples, max_frames: the limits (0 = the defaults in daybake/error.h). */
+daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
+                                  daybake_error *err);
 void scene_site(const daybake_scene *sc, daybake_site *site);
-daybake_status scene_sun_frames(const daybake_scene *sc, daybake_sun_frame **frames, int *count,
+daybake_status scene_sun_frames(const daybake_scene *sc, int max_frames, daybake_sun_frame **frames, int *count,
                                 char *warning, int warning_size, daybake_error *err);
 void scene_decide_models(const daybake_scene *sc, const daybake_heightmap *hm,
                          const daybake_sun_frame *frames, int count, scene_models *m);

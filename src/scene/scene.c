@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include <ini.h>
 
@@ -53,7 +54,7 @@ static const key_def keys[] = {
   {{"sun", "start", "time", "sunrise", "", "HH:MM[:SS], sunrise, sunset or noon (solar transit), local time"}, K_STR, F(sun.start), 0, 0},
   {{"sun", "end", "time", "sunset", "", "HH:MM[:SS] (24:00 allowed), sunrise, sunset or noon"}, K_STR, F(sun.end), 0, 0},
   {{"sun", "step", "number", "30", "minutes", "time between frames (frames at start + k*step up to end); 0 when sun.frames is used"}, K_DOUBLE, F(sun.step), 0, 1440},
-  {{"sun", "frames", "int", "0", "", "number of frames evenly spaced from start to end inclusive (overrides step)"}, K_INT, F(sun.frames), 0, 100000},
+  {{"sun", "frames", "int", "0", "", "number of frames evenly spaced from start to end inclusive (overrides step)"}, K_INT, F(sun.frames), 0, 1000000000},
   {{"sun", "pressure", "number", "1013.25", "hPa", "annual mean pressure, for refraction"}, K_DOUBLE, F(sun.pressure), 1, 2000},
   {{"sun", "temperature", "number", "15", "C", "annual mean temperature, for refraction"}, K_DOUBLE, F(sun.temperature), -100, 100},
   {{"sun", "delta_t", "number|auto", "auto", "s", "TT - UT1; auto = Espenak & Meeus model"}, K_DELTAT, F(sun.delta_t), -1e6, 1e6},
@@ -463,7 +464,7 @@ daybake_status daybake_scene_validate(const daybake_scene *sc, daybake_error *er
     return db_fail(err, DAYBAKE_E_INVALID, "terrain.size: %d is not a positive size", sc->terrain.size);
   if (sc->output.images[0]) {
     const char *ext = strrchr(sc->output.images, '.');
-    if (!ext || (strcmp(ext, ".exr") && strcmp(ext, ".png") && strcmp(ext, ".tif") && strcmp(ext, ".tiff")))
+    if (!ext || (strcasecmp(ext, ".exr") && strcasecmp(ext, ".png") && strcasecmp(ext, ".tif") && strcasecmp(ext, ".tiff")))
       return db_fail(err, DAYBAKE_E_INVALID, "output.images: '%s' must end in .exr, .png, .tif or .tiff", sc->output.images);
   }
   const char *fmts[] = {"auto", "r8", "rgba8_srgb", "r16f", "rgba16f"};

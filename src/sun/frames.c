@@ -10,7 +10,6 @@
 #include "core/internal.h"
 #include "sun/sun_internal.h"
 
-#define MAX_FRAMES 1000000
 
 /* "HH:MM" or "HH:MM:SS" -> seconds of day (24:00[:00] allowed); -1 when malformed. */
 static double parse_clock(const char *s) {
@@ -153,6 +152,8 @@ static daybake_status span_instants(const daybake_span *span, double start, doub
   }
   int n;
   double step;
+  /* one limit for both ways of asking, checked before the instants are allocated */
+  int limit = span->max_frames > 0 ? span->max_frames : DAYBAKE_MAX_FRAMES_DEFAULT;
   if (span->step_minutes > 0.0 && span->frames > 0)
     return db_fail(err, DAYBAKE_E_INVALID, "span: give either step_minutes (%g) or frames (%d), not both",
                    span->step_minutes, span->frames);
@@ -163,13 +164,14 @@ static daybake_status span_instants(const daybake_span *span, double start, doub
     /* A step that does not divide the span stops at the last step <= end; the 1e-9 keeps an end
      * that is hit exactly (up to rounding) in the list. */
     double k = floor((end - start) / step + 1e-9);
-    if (k + 1 > MAX_FRAMES)
-      return db_fail(err, DAYBAKE_E_INVALID, "span: step of %g minutes gives %.0f frames (at most %d)",
-                     span->step_minutes, k + 1, MAX_FRAMES);
+    if (k + 1 > limit)
+      return db_fail(err, DAYBAKE_E_INVALID, "span: step of %g minutes gives %.4g frames, more than the frame "
+                     "limit of %d (raise it with --max-frames)", span->step_minutes, k + 1, limit);
     n = (int)k + 1;
   } else if (span->frames > 0) {
-    if (span->frames > MAX_FRAMES)
-      return db_fail(err, DAYBAKE_E_INVALID, "span: frames %d is more than %d", span->frames, MAX_FRAMES);
+    if (span->frames > limit)
+      return db_fail(err, DAYBAKE_E_INVALID, "span: frames %d is more than the frame limit of %d (raise it "
+                     "with --max-frames)", span->frames, limit);
     if (span->frames > 1 && end == start)
       return db_fail(err, DAYBAKE_E_INVALID, "span: %d frames asked for but the span is empty (start = end)", span->frames);
     n = span->frames;

@@ -202,7 +202,7 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   daybake_status st = terrain_resolve_options(opt, 0, &r, err);
   if (st != DAYBAKE_OK) return db_fail_prefix(err, "heightmap '%s': ", path);
   terrain_image img;
-  st = terrain_image_read_first_channel(path, &img, err);
+  st = terrain_image_read_first_channel(path, opt ? opt->max_samples : 0, &img, err);
   if (st != DAYBAKE_OK) return st;
   char what[4200];
   snprintf(what, sizeof what, "heightmap '%s'", path);

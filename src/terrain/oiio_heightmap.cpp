@@ -13,6 +13,8 @@
 #include <new>
 #include <string>
 
+#include <unistd.h>
+
 #include "core/internal.h"
 
 namespace {
@@ -45,15 +47,14 @@ bool native_type(OIIO::TypeDesc t, terrain_sample_type *out, OIIO::TypeDesc *rea
   }
 }
 
-daybake_status read_first_channel(const char *path, terrain_image *img, daybake_error *err) {
-  // OIIO's "could not open" does not say why; errno does (missing file, permissions).
-  std::FILE *probe = std::fopen(path, "rb");
-  if (!probe)
-    return db_fail(err, DAYBAKE_E_IO, "terrain: cannot open heightmap '%s': %s", path,
-                   std::strerror(errno));
-  std::fseek(probe, 0, SEEK_END);
-  long file_size = std::ftell(probe);
-  std::fclose(probe);
+daybake_status read_first_channel(const char *path, long long max_samples, terrain_image *img,
+                                  daybake_error *err) {
+  // OIIO's "could not open" does not say why; errno does (missing file, permissions). A FIFO or
+  // device is refused here rather than waited on.
+  int fd = -1;
+  long long file_size = 0;
+  if (db_open_regular(path, 0, 0, &fd, &file_size, err) != DAYBAKE_OK) return db_fail_prefix(err, "terrain: heightmap: ");
+  close(fd);
   if (file_size == 0)
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is an empty file", path);
 
@@ -79,6 +80,11 @@ daybake_status read_first_channel(const char *path, terrain_image *img, daybake_
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' has samples of type %s, which cannot be read as heights",
                    path, file_type.c_str());
 
+  long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  if ((double)spec.width * (double)spec.height > (double)limit)
+    return db_fail(err, DAYBAKE_E_INVALID,
+                   "terrain: heightmap '%s' declares %d x %d samples, more than the image size limit of %lld "
+                   "(raise it with --max-image-samples)", path, spec.width, spec.height, limit);
   size_t n = (size_t)spec.width * (size_t)spec.height;
   size_t elem = terrain_sample_size(type);
   if (n > SIZE_MAX / elem)
@@ -109,13 +115,13 @@ daybake_status read_first_channel(const char *path, terrain_image *img, daybake_
 
 }  // namespace
 
-extern "C" daybake_status terrain_image_read_first_channel(const char *path, terrain_image *img,
+extern "C" daybake_status terrain_image_read_first_channel(const char *path, long long max_samples, terrain_image *img,
                                                            daybake_error *err) {
   if (!img) return db_fail(err, DAYBAKE_E_INVALID, "terrain: no image to read '%s' into", path ? path : "(null)");
   std::memset(img, 0, sizeof *img);
   if (!path || !*path) return db_fail(err, DAYBAKE_E_INVALID, "terrain: heightmap path is empty");
   try {
-    return read_first_channel(path, img, err);
+    return read_first_channel(path, max_samples, img, err);
   } catch (const std::bad_alloc &) {
     terrain_image_free(img);
     return db_fail(err, DAYBAKE_E_NOMEM, "terrain: out of memory while reading heightmap '%s'", path);

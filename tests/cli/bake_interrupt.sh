@@ -20,7 +20,9 @@ m="$t/out/manifest.json"
 grep -q '"complete": false' "$m" || fail "manifest does not say it is incomplete"
 n=$(manifest_frames "$m")
 [ "$n" -ge 3 ] || fail "only $n frames kept"
-"$DAYBAKE_BIN" verify "$m" >/dev/null || fail "the kept frames do not verify"
+set +e; "$DAYBAKE_BIN" verify "$m" >/dev/null; rc=$?; set -e
+[ "$rc" = 3 ] || fail "verify of an incomplete manifest exits $rc (expected 3: frames match, bake unfinished)"
+"$DAYBAKE_BIN" verify --allow-incomplete "$m" >/dev/null || fail "the kept frames do not verify"
 nb=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$t/out/preview.mp4")
 [ "$nb" = "$n" ] || fail "video has $nb frames, manifest $n"
 echo "ok: interrupted after $n frames"

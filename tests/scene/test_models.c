@@ -115,7 +115,7 @@ int main(void) {
     for (int wrap = 0; wrap < 2; wrap++) {
       CHECK_OK(daybake_scene_set(&ws, wrap ? "terrain.edge=wrap" : "terrain.edge=open", &err), &err);
       daybake_heightmap g = {0};
-      CHECK_OK(scene_load_terrain(&ws, &g, &err), &err);
+      CHECK_OK(scene_load_terrain(&ws, 0, &g, &err), &err);
       double inner = 0, across = 0;
       for (int j = 0; g.h && j < g.height; j++) {
         const float *r = g.h + (size_t)j * g.width;
