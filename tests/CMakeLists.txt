@@ -10,6 +10,7 @@ set(_stage_libs
   encode daybake_encode
   scene daybake_scene
   cli daybake_clicmd
+  fault daybake_scene
   bench daybake_scene)
 
 add_library(daybake_testutil INTERFACE)

@@ -1,0 +1,23 @@
+# Fault: bakes racing for one folder. Overlapping frames: one is refused with a message naming
+# the other's PID, the other's manifest verifies. Disjoint --frames ranges share the folder.
+source "$(dirname "$0")/common.sh"
+t=$(scratch fault_race)
+o="$t/out"
+slow=(--set terrain.size=64 --set sun.step=12 --set output.images=frames/f_%04d.png --set output.video=preview.mp4 --quiet)
+for trial in 1 2; do
+  rm -rf "$o"
+  "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" 2>"$t/a.txt" & a=$!
+  for _ in $(seq 100); do [ -s "$o/manifest.json" ] && break; sleep 0.05; done
+  set +e; "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" 2>"$t/b.txt"; rb=$?; wait $a; ra=$?; set -e
+  [ "$ra" = 0 ] || fail "trial $trial: the first bake failed: $(cat "$t/a.txt")"
+  [ "$rb" != 0 ] || fail "trial $trial: the second bake into the same folder was not refused"
+  grep -q "process $a" "$t/b.txt" || fail "trial $trial: the refusal does not name process $a: $(cat "$t/b.txt")"
+  "$DAYBAKE_BIN" verify "$o/manifest.json" >/dev/null || fail "trial $trial: the surviving manifest does not verify"
+done
+# disjoint ranges at once: both succeed
+rm -rf "$o"
+"$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" --frames 0:30 & a=$!
+"$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" --frames 31:60 || fail "a disjoint range was refused"
+wait $a || fail "the first range failed"
+for m in "$o"/manifest_*.json; do "$DAYBAKE_BIN" verify "$m" >/dev/null || fail "verify $m"; done
+echo "ok: 2 races, one refused naming the other each time; disjoint ranges share the folder"
