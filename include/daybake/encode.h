@@ -135,8 +135,10 @@ typedef struct daybake_manifest daybake_manifest;
 
 /* Starts a manifest at `path`. `scene_json` is a complete JSON object describing the scene (it is
  * embedded as is under "scene"); `extra_json` NULL or an object whose members are merged at the top
- * level (e.g. "models", "atlas"). The file is rewritten atomically after every frame, so a bake
- * that fails halfway leaves a valid manifest of the frames already written ("complete": false). */
+ * level (e.g. "models", "atlas"). The file is rewritten atomically as frames are added (after
+ * every frame while a rewrite is cheap, paced to ~1/8 of the time otherwise) and at close, so a
+ * bake that fails halfway leaves a valid manifest of the frames already written ("complete":
+ * false); after a crash, the last few frames may be on disk but not yet listed. */
 daybake_status daybake_manifest_open(const char *path, const char *scene_json,
                                      daybake_manifest **out, daybake_error *err);
 /* Adds a top-level member (value is raw JSON) written with the next rewrite. */

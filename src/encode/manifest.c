@@ -1,9 +1,18 @@
 /* The bake manifest: scene, version, per-frame times, sun angles, files and checksums as JSON,
- * rewritten atomically after every frame so an interrupted bake leaves a valid, honest file. */
+ * rewritten atomically as frames are added so an interrupted bake leaves a valid, honest file.
+ * A rewrite costs the whole file, so rewriting after every frame would make a bake's manifest
+ * work grow with the square of its frames: a frame triggers a rewrite while the frames list is
+ * small (under REWRITE_ALWAYS_BYTES, a few hundred frames), then only when at least
+ * REWRITE_PACING times the last rewrite's cost has passed since it, which keeps rewriting under
+ * ~1/REWRITE_PACING of the bake's time. An error or interrupt still ends
+ * with a full rewrite (close); only a crash (SIGKILL, power loss) can leave the most recent
+ * frames written but unlisted, never a listed frame unwritten. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "core/internal.h"
 #include "daybake/encode.h"
@@ -18,7 +27,17 @@ struct daybake_manifest {
   size_t nmembers, cap_members;
   db_buf frames;   /* the frames array's entries, comma-separated, already rendered */
   int nframes;
+  double last_end_s, last_cost_s; /* when the last rewrite finished and what it took */
 };
+
+#define REWRITE_PACING 8.0
+#define REWRITE_ALWAYS_BYTES (64u << 10)
+
+static double mono_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
 
 /* Scene and extra values are parsed before they are embedded, so a bad value is reported where
  * it comes from instead of producing a manifest nobody can read. */
@@ -55,9 +74,12 @@ static daybake_status manifest_write(daybake_manifest *m, int complete, daybake_
   }
   db_buf_puts(&b, "]\n}\n");
   daybake_status s;
+  double t0 = mono_s();
   if (b.failed || m->frames.failed) s = db_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building the manifest", m->path);
   else s = db_write_file_atomic(m->path, b.data, b.len, err);
   db_buf_free(&b);
+  m->last_end_s = mono_s();
+  m->last_cost_s = m->last_end_s - t0;
   return s;
 }
 
@@ -171,7 +193,9 @@ daybake_status daybake_manifest_add_frame(daybake_manifest *m, const daybake_fra
   }
   db_buf_puts(b, "}");
   m->nframes++;
-  return manifest_write(m, 0, err);
+  if (b->len < REWRITE_ALWAYS_BYTES || mono_s() - m->last_end_s >= REWRITE_PACING * m->last_cost_s)
+    return manifest_write(m, 0, err);
+  return b->failed ? db_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building the manifest", m->path) : DAYBAKE_OK;
 }
 
 daybake_status daybake_manifest_close(daybake_manifest *m, int complete, daybake_error *err) {
