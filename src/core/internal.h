@@ -83,7 +83,9 @@ daybake_status db_mkdir_p(const char *path, daybake_error *err);
 typedef struct db_buf { char *data; size_t len, cap; int failed; } db_buf;
 void db_buf_printf(db_buf *b, const char *fmt, ...) DB_PRINTF(2, 3);
 void db_buf_puts(db_buf *b, const char *s);
-/* Append s as a JSON string literal, quotes included. */
+/* 1 when s is well-formed UTF-8. */
+int db_utf8_valid(const char *s);
+/* Append s as a JSON string literal, quotes included; bytes that are not UTF-8 become U+FFFD. */
 void db_buf_json_string(db_buf *b, const char *s);
 void db_buf_free(db_buf *b);
 

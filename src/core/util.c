@@ -119,9 +119,40 @@ void db_buf_puts(db_buf *b, const char *s) {
   b->len += n;
 }
 
+/* Length of the well-formed UTF-8 sequence at p (RFC 3629: no overlongs, surrogates or values
+ * past U+10FFFF), 0 when it is not one. */
+static int utf8_length(const unsigned char *p) {
+  if (p[0] < 0x80) return 1;
+  int n = p[0] >= 0xF0 ? 4 : p[0] >= 0xE0 ? 3 : p[0] >= 0xC2 ? 2 : 0;
+  if (n == 0 || p[0] > 0xF4) return 0;
+  for (int i = 1; i < n; i++)
+    if ((p[i] & 0xC0) != 0x80) return 0;
+  if (n == 3 && ((p[0] == 0xE0 && p[1] < 0xA0) || (p[0] == 0xED && p[1] >= 0xA0))) return 0;
+  if (n == 4 && ((p[0] == 0xF0 && p[1] < 0x90) || (p[0] == 0xF4 && p[1] >= 0x90))) return 0;
+  return n;
+}
+
+int db_utf8_valid(const char *s) {
+  for (const unsigned char *p = (const unsigned char *)s; *p;) {
+    int n = utf8_length(p);
+    if (!n) return 0;
+    p += n;
+  }
+  return 1;
+}
+
+/* JSON text must be UTF-8 (RFC 8259): a byte that does not start a well-formed sequence (a
+ * Latin-1 file name, a stray byte in a preset) becomes U+FFFD, so the document stays valid. */
 void db_buf_json_string(db_buf *b, const char *s) {
   db_buf_puts(b, "\"");
   for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    if (*p >= 0x80) {
+      int n = utf8_length(p);
+      if (n == 0) { db_buf_puts(b, "\\ufffd"); continue; }
+      db_buf_printf(b, "%.*s", n, (const char *)p);
+      p += n - 1;
+      continue;
+    }
     switch (*p) {
     case '"': db_buf_puts(b, "\\\""); break;
     case '\\': db_buf_puts(b, "\\\\"); break;

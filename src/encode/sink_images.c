@@ -48,6 +48,9 @@ static daybake_status pattern_check(const char *pattern, daybake_error *err) {
                    pattern, conversions);
   if (pattern[0] == '/')
     return db_fail(err, DAYBAKE_E_INVALID, "images pattern '%s': must be relative to the output folder", pattern);
+  if (!db_utf8_valid(pattern))
+    return db_fail(err, DAYBAKE_E_INVALID, "images pattern '%s': not UTF-8 (the manifest, JSON, names files in UTF-8)",
+                   pattern);
   if (db_has_dotdot(pattern))
     return db_fail(err, DAYBAKE_E_INVALID, "images pattern '%s': a '..' would leave the output folder", pattern);
   return DAYBAKE_OK;

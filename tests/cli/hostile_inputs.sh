@@ -82,4 +82,10 @@ run "$DAYBAKE_BIN" bake "${base[@]}" --set sun.step=60 --out "$t/new/x" --max-fr
 "$DAYBAKE_BIN" bake "${base[@]}" --set output.images=F_%02d.PNG --set output.texture_array=A.ATLAS.PNG --out "$t/upper"
 "$DAYBAKE_BIN" verify "$t/upper/manifest.json" >/dev/null || fail ".PNG bake does not verify"
 [ -f "$t/upper/A.ATLAS.PNG" ] || fail "no A.ATLAS.PNG"
+# -- the manifest stays valid JSON (UTF-8) whatever bytes a preset value holds
+"$DAYBAKE_BIN" bake "${base[@]}" --set output.dir=$'odd\xff\xc0name' --out "$t/utf8"
+python3 -c 'import json,sys; json.load(open(sys.argv[1], encoding="utf-8"))' "$t/utf8/manifest.json" ||
+  fail "a non-UTF-8 preset value made manifest.json invalid"
+run "$DAYBAKE_BIN" bake "${base[@]}" --set output.images=$'f\xff_%02d.png' --out "$t/new/x"
+[ "$rc" != 0 ] && grep -q "not UTF-8" "$t/err.txt" && [ ! -e "$t/new" ] || fail "non-UTF-8 output.images: $(cat "$t/err.txt")"
 echo "ok: crafted sizes, verify's path rules, collisions, '..', settings and frame limits all refused up front"

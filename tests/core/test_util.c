@@ -1,4 +1,5 @@
 /* core: error records, atomic writes, folder creation and the JSON string buffer. */
+#define _POSIX_C_SOURCE 200809L /* umask, mode_t under -std=c11 */
 #include "core/internal.h"
 #include "test.h"
 
@@ -36,5 +37,28 @@ int main(void) {
   db_buf_json_string(&b, "a\"b\\c\n\x01");
   CHECK(!b.failed && strcmp(b.data, "\"a\\\"b\\\\c\\n\\u0001\"") == 0);
   db_buf_free(&b);
+  /* JSON is UTF-8: well-formed sequences pass, stray bytes, overlongs and surrogates become U+FFFD */
+  db_buf u = {0};
+  db_buf_json_string(&u, "\xc3\xa9t\xc3\xa9 \xff \xc0\xaf \xed\xa0\x80 \xf0\x9f\x8c\x84 \xe2\x82");
+  CHECK_MSG(!u.failed && strcmp(u.data, "\"\xc3\xa9t\xc3\xa9 \\ufffd \\ufffd\\ufffd \\ufffd\\ufffd\\ufffd \xf0\x9f\x8c\x84 \\ufffd\\ufffd\"") == 0,
+            "%s", u.data);
+  CHECK(db_utf8_valid("\xc3\xa9t\xc3\xa9") && !db_utf8_valid("a\xff") && !db_utf8_valid("\xe2\x82"));
+  db_buf_free(&u);
+  /* a temp file: beside its target, a fresh name, mode 0666 less the umask (not mkstemp's 0600) */
+  char target[4200];
+  snprintf(target, sizeof target, "%s/t.bin", dir);
+  db_tempfile tf;
+  CHECK_OK(db_temp_open(target, &tf, &err), &err);
+  struct stat ts;
+  mode_t mask = umask(022);
+  umask(mask);
+  CHECK(fstat(tf.fd, &ts) == 0 && (ts.st_mode & 0777) == (0666 & ~mask));
+  CHECK(strncmp(tf.path, target, strlen(target)) == 0 && test_temps_left(target) == 1);
+  CHECK(write(tf.fd, "x", 1) == 1);
+  CHECK_OK(db_temp_commit(&tf, target, &err), &err);
+  CHECK(test_temps_left(target) == 0 && access(target, F_OK) == 0);
+  CHECK_OK(db_temp_open(target, &tf, &err), &err);
+  db_temp_discard(&tf);
+  CHECK(test_temps_left(target) == 0);
   return test_done();
 }
