@@ -64,7 +64,7 @@ daybake_status db_open_regular(const char *path, int nofollow, long long max_byt
 /* The output folder's advisory lock on frames first..last of the day: DIR/.daybake.lock, whose
  * byte ranges are locked per frame, so bakes of disjoint --frames ranges share a folder. An
  * overlapping caller is refused with a message naming the holder's PID. unlock with remove_file
- * drops the lock file too when nobody else holds a part of it. */
+ * drops the lock file too when nobody else holds a part of it (so a finished bake leaves none). */
 #define DB_LOCK_NAME ".daybake.lock"
 daybake_status db_folder_lock(const char *dir, int first, int last, int *fd, daybake_error *err);
 void db_folder_unlock(const char *dir, int fd, int remove_file);

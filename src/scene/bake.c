@@ -656,7 +656,7 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   }
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;
-  db_folder_unlock(dir, lock_fd, 0);
+  db_folder_unlock(dir, lock_fd, 1); /* the PID inside is no output: same inputs, same files */
   bake_state_free(&st);
   return s;
 
@@ -670,7 +670,7 @@ fail_output:
     st.manifest = NULL;
     if (done == 0) remove(manifest_path);
   }
-  db_folder_unlock(dir, lock_fd, done == 0);
+  db_folder_unlock(dir, lock_fd, 1);
   if (done == 0 && !dir_existed) remove_new_folders(dir, dir_existing); /* only where empty */
   bake_state_free(&st);
   return s;
