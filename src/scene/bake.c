@@ -511,9 +511,16 @@ daybake_status daybake_bake(const daybake_scene *sc, const daybake_bake_options 
   st.vis = db_alloc(n, sizeof(float), err);
   st.lm = db_alloc(n * (size_t)models.channels, sizeof(float), err);
   if (models.channels == 3) st.slope = db_alloc(n, sizeof(float), err);
-  if (!st.vis || !st.lm || (models.channels == 3 && !st.slope)) { s = DAYBAKE_E_NOMEM; goto fail; }
+  if (!st.vis || !st.lm || (models.channels == 3 && !st.slope)) {
+    s = db_fail_prefix(err, "frame buffers for a %d x %d map (visibility, lightmap%s): ", st.hm.width, st.hm.height,
+                       models.channels == 3 ? ", slope" : "");
+    goto fail;
+  }
   if (models.sky_svf) {
-    if (!(st.svf = db_alloc(n, sizeof(float), err))) { s = DAYBAKE_E_NOMEM; goto fail; }
+    if (!(st.svf = db_alloc(n, sizeof(float), err))) {
+      s = db_fail_prefix(err, "sky-view factor for a %d x %d map: ", st.hm.width, st.hm.height);
+      goto fail;
+    }
     if ((s = daybake_sky_view(&st.hm, sc->terrain.edge, 0, st.svf, err)) != DAYBAKE_OK) goto fail;
   }
 
