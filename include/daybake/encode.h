@@ -79,6 +79,8 @@ typedef struct daybake_image_options {
   const char *colorspace;    /* NULL: lin_rec709 for EXR, srgb_texture for PNG/TIFF */
 } daybake_image_options;
 
+/* Every sink's open checks its options and touches no disk; folders are made with the first
+ * frame, and files are written to fresh temp files beside their names and renamed. */
 daybake_status daybake_sink_images_open(const daybake_image_options *opt, daybake_sink **out,
                                         daybake_error *err);
 

@@ -24,8 +24,9 @@ typedef struct daybake_video_options {
   int overlay;               /* 1: burn in local time and sun elevation (the video's own copy only) */
 } daybake_video_options;
 
-/* Checks the options, the encoder and the colour processor; creates no file. The file is written as
- * PATH.part from the first frame and renamed to PATH by finish, or by abort when at least one frame
+/* Checks the options, the encoder and the colour processor; creates no file or folder. The file is
+ * written to a fresh temp file beside PATH (O_EXCL|O_NOFOLLOW) from the first frame, which also
+ * makes PATH's folder, and renamed to PATH by finish, or by abort when at least one frame
  * was encoded (abort with none leaves nothing). Frame sizes the pixel format cannot take (odd for
  * 4:2:0/4:2:2) are padded by repeating the edge and the container's comment records the source size. */
 daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake_sink **out,
