@@ -55,6 +55,8 @@ typedef struct daybake_terrain_options {
                             0 (default) = not periodic; its bytes are those of earlier versions */
   int band;              /* files: the band (channel) to read, 1-based; 0 means 1. Bands other
                             than 1 are read through GDAL */
+  long long max_samples; /* files: width x height allowed, checked from the header before any
+                            allocation; 0 (default) = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT */
 } daybake_terrain_options;
 
 /* Fills defaults: cell_size 30, cell_size_y 0, height_scale 1, height_offset 0, no nodata, FILL,

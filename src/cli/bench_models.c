@@ -114,7 +114,7 @@ int bench_models(int argc, char **argv) {
   s = scene_resolve_georef(sc, sc, &geo, NULL, NULL, &err);
   scene_geo_free(&geo);
   if (s != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 2; }
-  if ((s = scene_load_terrain(sc, &hm, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 1; }
+  if ((s = scene_load_terrain(sc, 0, &hm, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 1; }
   daybake_site site;
   scene_site(sc, &site);
   daybake_date date;

@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include "daybake/error.h"
 
 #ifdef __cplusplus
@@ -48,9 +49,40 @@ int db_parse_decimal(const char *s, double *out);
  * (libpng would allocate it first); DAYBAKE_OK for any other file (src/core/png_check.c). */
 daybake_status db_png_check_chunks(const char *path, daybake_error *err);
 
-/* Write a file atomically: data goes to "path.tmp" and is renamed over path, so a reader never
- * sees a half-written file and a failure leaves the old file (if any) in place. */
+/* A temp file beside final_path, "FINAL.xxxxxxxx.tmp" with a random part, created with
+ * O_CREAT|O_EXCL|O_NOFOLLOW (mode 0666 less the umask): nothing planted under that name, a
+ * symlink included, is ever opened. fd is open read-write until commit or discard. */
+typedef struct db_tempfile { int fd; char path[4200]; } db_tempfile;
+daybake_status db_temp_open(const char *final_path, db_tempfile *t, daybake_error *err);
+/* Closes fd (when still open) and renames the temp file over final_path (a symlink there is
+ * replaced, its target untouched); removes the temp file on failure. */
+daybake_status db_temp_commit(db_tempfile *t, const char *final_path, daybake_error *err);
+/* Closes fd and removes the temp file. Safe to call twice. */
+void db_temp_discard(db_tempfile *t);
+/* A read-write scratch file created like db_temp_open beside near_path and unlinked at once. */
+FILE *db_scratch_file(const char *near_path, daybake_error *err);
+
+/* Write a file atomically through db_temp_open/db_temp_commit, so a reader never sees a
+ * half-written file and a failure leaves the old file (if any) in place. */
 daybake_status db_write_file_atomic(const char *path, const void *data, size_t size, daybake_error *err);
+
+/* Opens path read-only only when it is a regular file of at most max_bytes (0: no bound), without
+ * blocking on a FIFO or device and, with nofollow, refusing a symlink as the last component. */
+daybake_status db_open_regular(const char *path, int nofollow, long long max_bytes, int *fd, long long *size,
+                               daybake_error *err);
+
+/* The output folder's advisory lock on frames first..last of the day: DIR/.daybake.lock, whose
+ * byte ranges are locked per frame, so bakes of disjoint --frames ranges share a folder. An
+ * overlapping caller is refused with a message naming the holder's PID. unlock with remove_file
+ * drops the lock file too when nobody else holds a part of it (so a finished bake leaves none). */
+#define DB_LOCK_NAME ".daybake.lock"
+daybake_status db_folder_lock(const char *dir, int first, int last, int *fd, daybake_error *err);
+void db_folder_unlock(const char *dir, int fd, int remove_file);
+
+/* 1 when path ends in ext, ignoring ASCII case (".PNG" is ".png"): every extension test uses it. */
+int db_has_ext(const char *path, const char *ext);
+/* 1 when path has a ".." component (would leave the folder it is relative to). */
+int db_has_dotdot(const char *path);
 
 /* mkdir -p for the folder part of path (everything before the last '/'). */
 daybake_status db_mkdir_parents(const char *path, daybake_error *err);
@@ -66,7 +98,9 @@ int db_data_path(const char *relative, char *out, size_t size);
 typedef struct db_buf { char *data; size_t len, cap; int failed; } db_buf;
 void db_buf_printf(db_buf *b, const char *fmt, ...) DB_PRINTF(2, 3);
 void db_buf_puts(db_buf *b, const char *s);
-/* Append s as a JSON string literal, quotes included. */
+/* 1 when s is well-formed UTF-8. */
+int db_utf8_valid(const char *s);
+/* Append s as a JSON string literal, quotes included; bytes that are not UTF-8 become U+FFFD. */
 void db_buf_json_string(db_buf *b, const char *s);
 void db_buf_free(db_buf *b);
 

@@ -1,4 +1,4 @@
-/* Checked allocation, atomic file writes, folder creation and a string buffer: the small
+/* Checked allocation, folder creation and a string buffer: the small
  * system-level pieces every stage needs, each reporting failures as daybake_error. */
 #include <errno.h>
 #include <math.h>
@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -47,24 +48,15 @@ double db_wrap360(double deg) {
   return r;
 }
 
-daybake_status db_write_file_atomic(const char *path, const void *data, size_t size, daybake_error *err) {
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "wb");
-  if (!f) return db_fail(err, DAYBAKE_E_IO, "%s: cannot write: %s", path, strerror(errno));
-  size_t w = fwrite(data, 1, size, f);
-  int bad = (w != size) | (fflush(f) != 0);
-  bad |= (fclose(f) != 0);
-  if (bad) {
-    remove(tmp);
-    return db_fail(err, DAYBAKE_E_IO, "%s: write failed: %s", path, strerror(errno));
-  }
-  if (rename(tmp, path) != 0) {
-    int e = errno;
-    remove(tmp);
-    return db_fail(err, DAYBAKE_E_IO, "%s: cannot replace: %s", path, strerror(e));
-  }
-  return DAYBAKE_OK;
+int db_has_ext(const char *path, const char *ext) {
+  size_t n = strlen(path), m = strlen(ext);
+  return n > m && strcasecmp(path + n - m, ext) == 0;
+}
+
+int db_has_dotdot(const char *path) {
+  for (const char *p = path; (p = strstr(p, "..")) != NULL; p += 2)
+    if ((p == path || p[-1] == '/') && (p[2] == 0 || p[2] == '/')) return 1;
+  return 0;
 }
 
 daybake_status db_mkdir_p(const char *path, daybake_error *err) {
@@ -134,9 +126,40 @@ void db_buf_puts(db_buf *b, const char *s) {
   b->len += n;
 }
 
+/* Length of the well-formed UTF-8 sequence at p (RFC 3629: no overlongs, surrogates or values
+ * past U+10FFFF), 0 when it is not one. */
+static int utf8_length(const unsigned char *p) {
+  if (p[0] < 0x80) return 1;
+  int n = p[0] >= 0xF0 ? 4 : p[0] >= 0xE0 ? 3 : p[0] >= 0xC2 ? 2 : 0;
+  if (n == 0 || p[0] > 0xF4) return 0;
+  for (int i = 1; i < n; i++)
+    if ((p[i] & 0xC0) != 0x80) return 0;
+  if (n == 3 && ((p[0] == 0xE0 && p[1] < 0xA0) || (p[0] == 0xED && p[1] >= 0xA0))) return 0;
+  if (n == 4 && ((p[0] == 0xF0 && p[1] < 0x90) || (p[0] == 0xF4 && p[1] >= 0x90))) return 0;
+  return n;
+}
+
+int db_utf8_valid(const char *s) {
+  for (const unsigned char *p = (const unsigned char *)s; *p;) {
+    int n = utf8_length(p);
+    if (!n) return 0;
+    p += n;
+  }
+  return 1;
+}
+
+/* JSON text must be UTF-8 (RFC 8259): a byte that does not start a well-formed sequence (a
+ * Latin-1 file name, a stray byte in a preset) becomes U+FFFD, so the document stays valid. */
 void db_buf_json_string(db_buf *b, const char *s) {
   db_buf_puts(b, "\"");
   for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    if (*p >= 0x80) {
+      int n = utf8_length(p);
+      if (n == 0) { db_buf_puts(b, "\\ufffd"); continue; }
+      db_buf_printf(b, "%.*s", n, (const char *)p);
+      p += n - 1;
+      continue;
+    }
     switch (*p) {
     case '"': db_buf_puts(b, "\\\""); break;
     case '\\': db_buf_puts(b, "\\\\"); break;

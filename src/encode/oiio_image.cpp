@@ -2,6 +2,7 @@
 // cross into C: every entry point catches them and reports a message naming the file.
 #include "encode/oiio_image.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cerrno>
@@ -12,6 +13,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "core/internal.h"
 
 namespace {
 
@@ -85,9 +88,11 @@ OIIO::ImageSpec make_spec(const db_image &im, const char *compression, bool numb
   return spec;
 }
 
-daybake_status write_images(const char *format_path, const char *write_path, const db_image *images,
-                            int count, const char *compression, db_image_loader loader, void *ctx,
-                            daybake_error *err) {
+// Writes through `proxy` (the temp file db_temp_open created) so that OIIO never opens a path of
+// its own: a name in the output folder could be swapped for a symlink between create and open.
+daybake_status write_images(const char *format_path, const char *write_path, OIIO::Filesystem::IOProxy *proxy,
+                            const db_image *images, int count, const char *compression, db_image_loader loader,
+                            void *ctx, daybake_error *err) {
   auto out = OIIO::ImageOutput::create(format_path);
   if (!out) {
     return fail(err, DAYBAKE_E_UNSUPPORTED,
@@ -96,6 +101,10 @@ daybake_status write_images(const char *format_path, const char *write_path, con
   if (count > 1 && !out->supports("multiimage")) {
     return fail(err, DAYBAKE_E_UNSUPPORTED,
                 std::string(format_path) + ": this format cannot hold several subimages");
+  }
+  if (!out->supports("ioproxy") || !out->set_ioproxy(proxy)) {
+    return fail(err, DAYBAKE_E_UNSUPPORTED,
+                std::string(format_path) + ": this OpenImageIO cannot write the format to an open file");
   }
   bool numbers_as_text = std::strcmp(out->format_name(), "png") == 0;
   std::vector<OIIO::ImageSpec> specs;
@@ -133,9 +142,24 @@ daybake_status write_images(const char *format_path, const char *write_path, con
   return DAYBAKE_OK;
 }
 
-daybake_status read_images(const char *path, db_image_visitor visit, void *ctx, daybake_error *err) {
-  auto in = OIIO::ImageInput::open(path);
+// Errors a reader posts stay in its own error slot (in->geterror) or OIIO's per-thread one, which
+// is drained into our message: nothing is printed, no process-wide handler is installed.
+daybake_status read_images(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
+                           daybake_error *err) {
+  std::unique_ptr<OIIO::ImageInput> in;
+  if (fd >= 0) {
+    in = OIIO::ImageInput::create(path);
+    std::string via = "/proc/self/fd/" + std::to_string(fd);
+    OIIO::ImageSpec spec;
+    if (in && !in->open(via, spec)) {
+      std::string msg = in->geterror();
+      return fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot read image: " + msg + OIIO::geterror());
+    }
+  } else {
+    in = OIIO::ImageInput::open(path);
+  }
   if (!in) return fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot read image: " + OIIO::geterror());
+  long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   std::vector<unsigned char> buf;
   for (int sub = 0; in->seek_subimage(sub, 0); sub++) {
     const OIIO::ImageSpec &spec = in->spec();
@@ -144,6 +168,12 @@ daybake_status read_images(const char *path, db_image_visitor visit, void *ctx, 
       return fail(err, DAYBAKE_E_FORMAT, std::string(path) + ": unsupported pixel type " + spec.format.c_str());
     }
     if (spec.depth > 1 || spec.deep) return fail(err, DAYBAKE_E_FORMAT, std::string(path) + ": volume or deep image");
+    if ((double)spec.width * (double)spec.height > (double)limit || spec.width < 0 || spec.height < 0) {
+      return fail(err, DAYBAKE_E_INVALID, std::string(path) + ": subimage " + std::to_string(sub) + " declares " +
+                                              std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+                                              " samples, more than the image size limit of " + std::to_string(limit) +
+                                              " (--max-image-samples)");
+    }
     im.width = spec.width;
     im.height = spec.height;
     im.channels = spec.nchannels;
@@ -185,37 +215,61 @@ const char *db_pixel_type_name(db_pixel_type t) {
   return "unknown";
 }
 
-daybake_status db_image_write(const char *format_path, const char *write_path, const db_image *images,
-                              int count, const char *compression, db_image_loader loader,
-                              void *loader_ctx, daybake_error *err) {
-  if (count < 1) return fail(err, DAYBAKE_E_INTERNAL, std::string(write_path) + ": no subimages to write");
-  const char *dot = std::strrchr(format_path, '.');
-  if (count == 1 && dot && (!strcasecmp(dot, ".tif") || !strcasecmp(dot, ".tiff")))
-    return db_gdal_write_tiff(write_path, images, err);
-  try {
-    return write_images(format_path, write_path, images, count, compression, loader, loader_ctx, err);
-  } catch (const std::exception &e) {
-    return fail(err, DAYBAKE_E_IO, std::string(write_path) + ": OpenImageIO: " + e.what());
-  } catch (...) {
-    return fail(err, DAYBAKE_E_IO, std::string(write_path) + ": OpenImageIO: unknown exception");
-  }
-}
-
 daybake_status db_image_write_atomic(const char *path, const db_image *images, int count, const char *compression,
                                      db_image_loader loader, void *loader_ctx, daybake_error *err) {
-  std::string tmp = std::string(path) + ".tmp";
-  daybake_status st = db_image_write(path, tmp.c_str(), images, count, compression, loader, loader_ctx, err);
-  if (st == DAYBAKE_OK && std::rename(tmp.c_str(), path) != 0) {
-    int e = errno;
-    st = fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot rename into place: " + std::strerror(e));
+  if (count < 1) return fail(err, DAYBAKE_E_INTERNAL, std::string(path) + ": no subimages to write");
+  db_tempfile tmp;
+  daybake_status st = db_temp_open(path, &tmp, err);
+  if (st != DAYBAKE_OK) return st;
+  const char *dot = std::strrchr(path, '.');
+  if (count == 1 && dot && (!strcasecmp(dot, ".tif") || !strcasecmp(dot, ".tiff"))) {
+    /* GDAL writes by name: given the temp file's descriptor as /proc/self/fd/N, it writes the
+     * file db_temp_open created and no name anyone could plant a link at. */
+    char fd_path[64];
+    std::snprintf(fd_path, sizeof fd_path, "/proc/self/fd/%d", tmp.fd);
+    st = db_gdal_write_tiff(fd_path, images, err);
+    if (st != DAYBAKE_OK) {
+      db_fail_prefix(err, "%s: ", path);
+      db_temp_discard(&tmp);
+      return st;
+    }
+    return db_temp_commit(&tmp, path, err);
   }
-  if (st != DAYBAKE_OK) std::remove(tmp.c_str());
-  return st;
+  std::FILE *f = fdopen(tmp.fd, "w+b");
+  if (!f) {
+    db_temp_discard(&tmp);
+    return fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot open the temp file: " + std::strerror(errno));
+  }
+  tmp.fd = -1; // f owns it now
+  try {
+    OIIO::Filesystem::IOFile proxy(f, OIIO::Filesystem::IOProxy::Write);
+    st = write_images(path, tmp.path, &proxy, images, count, compression, loader, loader_ctx, err);
+  } catch (const std::exception &e) {
+    st = fail(err, DAYBAKE_E_IO, std::string(tmp.path) + ": OpenImageIO: " + e.what());
+  } catch (...) {
+    st = fail(err, DAYBAKE_E_IO, std::string(tmp.path) + ": OpenImageIO: unknown exception");
+  }
+  bool flushed = std::fflush(f) == 0;
+  int e = errno;
+  bool closed = std::fclose(f) == 0;
+  if (st == DAYBAKE_OK && (!flushed || !closed)) {
+    st = fail(err, DAYBAKE_E_IO, std::string(path) + ": write failed: " + std::strerror(closed ? e : errno));
+  }
+  if (st != DAYBAKE_OK) {
+    db_temp_discard(&tmp);
+    return st;
+  }
+  return db_temp_commit(&tmp, path, err);
 }
 
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err) {
+  return db_image_read_fd(path, -1, 0, visit, ctx, err);
+}
+
+daybake_status db_image_read_fd(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
+                                daybake_error *err) {
   try {
-    return read_images(path, visit, ctx, err);
+    return read_images(path, fd, max_samples, visit, ctx, err);
   } catch (const std::exception &e) {
     return fail(err, DAYBAKE_E_IO, std::string(path) + ": OpenImageIO: " + e.what());
   } catch (...) {

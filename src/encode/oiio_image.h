@@ -41,16 +41,12 @@ typedef struct db_image {
  * frames do not all fit in memory). Returns NULL with err filled on failure. */
 typedef const void *(*db_image_loader)(void *ctx, int i, daybake_error *err);
 
-/* Writes `count` subimages (count > 1 needs a format that holds several, i.e. EXR) to
- * `write_path`, choosing the format from `format_path`'s extension, so a temporary name can be
- * written and renamed. `compression`: NULL or e.g. "zip". A single TIFF goes through GDAL
- * (db_gdal_write_tiff), the only writer here that stores GeoTIFF keys and arbitrary metadata. */
-daybake_status db_image_write(const char *format_path, const char *write_path, const db_image *images,
-                              int count, const char *compression, db_image_loader loader,
-                              void *loader_ctx, daybake_error *err);
-
-/* db_image_write to PATH.tmp, renamed to `path` when complete and removed otherwise: `path` is
- * either the whole new file or untouched. */
+/* Writes `count` subimages (count > 1 needs a format that holds several, i.e. EXR) to a temp file
+ * db_temp_open created beside `path` (OIIO writes through an IOProxy on it, never by name), the
+ * format chosen from `path`'s extension, and renames it to `path` when complete: `path` is either
+ * the whole new file or untouched. `compression`: NULL or e.g. "zip". A single TIFF goes through GDAL
+ * (db_gdal_write_tiff, on the same temp file), the only writer here that stores GeoTIFF keys and
+ * arbitrary metadata. */
 daybake_status db_image_write_atomic(const char *path, const db_image *images, int count, const char *compression,
                                      db_image_loader loader, void *loader_ctx, daybake_error *err);
 
@@ -58,8 +54,14 @@ daybake_status db_image_write_atomic(const char *path, const db_image *images, i
  * float in host byte order), width x height x channels. Return non-zero to stop. */
 typedef int (*db_image_visitor)(void *ctx, int subimage, const db_image *image);
 
-/* Reads every subimage of `path` in its stored type and hands it to `visit`. */
+/* Reads every subimage of `path` in its stored type and hands it to `visit`; a subimage declaring
+ * more than DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT samples is refused before any pixel is allocated. */
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err);
+/* The same from `fd`, already open on a regular file (db_open_regular): OIIO reads it through
+ * /proc/self/fd, so the file checked is the file decoded; the reader is chosen by `path`'s
+ * extension. max_samples 0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT. */
+daybake_status db_image_read_fd(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
+                                daybake_error *err);
 
 /* One image as a (Geo)TIFF through GDAL's GTiff driver: deflate-compressed pixels in their type,
  * the attrs as GDAL metadata items (TIFFTAG_GDAL_METADATA, ':' in names as '_', since GDAL

@@ -1,8 +1,9 @@
 /* Whole-day stacks in one file: a multi-subimage EXR (one half-float subimage per frame, named by
  * its local time) and a flipbook atlas (frames in a near-square grid of one 8-bit image).
  *
- * Memory: the EXR stack appends each frame's half pixels to PATH.frames.tmp and assembles the
- * file at finish one subimage at a time (one frame in memory); the atlas keeps its 8-bit canvas
+ * Memory: the EXR stack appends each frame's half pixels to a nameless scratch file beside PATH
+ * and assembles the file at finish one subimage at a time (one frame in memory); the atlas keeps
+ * its 8-bit canvas
  * (columns*w x rows*h x channels bytes) in memory. Both appear under their name only at a
  * successful finish (temp name + rename); abort removes every temp file. */
 #include <errno.h>
@@ -34,11 +35,6 @@ typedef struct sink_stack {
   int columns, rows;
   uint8_t *canvas, *cell;
 } sink_stack;
-
-static int has_ext(const char *path, const char *ext) {
-  size_t n = strlen(path), m = strlen(ext);
-  return n > m && strcasecmp(path + n - m, ext) == 0;
-}
 
 /* Near-square: the fewest columns c with c*c >= n, then as many rows as needed. */
 static void atlas_grid(int n, int *columns, int *rows) {
@@ -72,7 +68,10 @@ static daybake_status stack_remember(sink_stack *s, const daybake_frame *frame, 
   return DAYBAKE_OK;
 }
 
+/* The folder is made here, not at open, so that opening a sink (validation) touches no disk. */
 static daybake_status stack_first_frame(sink_stack *s, const daybake_frame *frame, daybake_error *err) {
+  daybake_status made = db_mkdir_parents(s->path, err);
+  if (made != DAYBAKE_OK) return made;
   s->width = frame->width;
   s->height = frame->height;
   s->channels = frame->channels;
@@ -84,10 +83,9 @@ static daybake_status stack_first_frame(sink_stack *s, const daybake_frame *fram
     return s->canvas && s->cell ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
   }
   if (!(s->half_buf = db_alloc(n, sizeof *s->half_buf, err))) return DAYBAKE_E_NOMEM;
-  snprintf(s->tmp_frames, sizeof s->tmp_frames, "%s.frames.tmp", s->path);
-  s->frames_file = fopen(s->tmp_frames, "w+b");
-  if (!s->frames_file) return db_fail(err, DAYBAKE_E_IO, "%s: cannot create temp file: %s", s->tmp_frames, strerror(errno));
-  return DAYBAKE_OK;
+  snprintf(s->tmp_frames, sizeof s->tmp_frames, "%s (scratch file)", s->path);
+  s->frames_file = db_scratch_file(s->path, err);
+  return s->frames_file ? DAYBAKE_OK : DAYBAKE_E_IO;
 }
 
 static daybake_status sink_stack_add_frame(void *self, const daybake_frame *frame, daybake_frame_record *record,
@@ -135,7 +133,6 @@ static const void *load_exr_frame(void *ctx, int i, daybake_error *err) {
 
 static void stack_remove_temps(sink_stack *s) {
   if (s->frames_file) { fclose(s->frames_file); s->frames_file = NULL; }
-  if (s->tmp_frames[0]) { remove(s->tmp_frames); s->tmp_frames[0] = 0; }
 }
 
 static daybake_status sink_stack_finish(void *self, daybake_error *err) {
@@ -221,9 +218,9 @@ static daybake_status stack_open(const daybake_stack_options *opt, int atlas, da
   *out = NULL;
   if (!opt || !opt->path || !*opt->path) return db_fail(err, DAYBAKE_E_INVALID, "%s: no path given", kind);
   if (strlen(opt->path) >= 4096) return db_fail(err, DAYBAKE_E_INVALID, "%s: path too long", kind);
-  if (atlas && !(has_ext(opt->path, ".png") || has_ext(opt->path, ".tif") || has_ext(opt->path, ".tiff")))
+  if (atlas && !(db_has_ext(opt->path, ".png") || db_has_ext(opt->path, ".tif") || db_has_ext(opt->path, ".tiff")))
     return db_fail(err, DAYBAKE_E_INVALID, "%s: an atlas is a .png (or .tif) image", opt->path);
-  if (!atlas && !has_ext(opt->path, ".exr"))
+  if (!atlas && !db_has_ext(opt->path, ".exr"))
     return db_fail(err, DAYBAKE_E_INVALID, "%s: a multi-subimage stack is an .exr file", opt->path);
   if (atlas && (opt->frames < 1 || opt->frames > 100000))
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frames %d (the atlas needs the frame count, 1..100000)", opt->path,
@@ -238,7 +235,6 @@ static daybake_status stack_open(const daybake_stack_options *opt, int atlas, da
   if (atlas) atlas_grid(s->frames_expected, &s->columns, &s->rows);
   daybake_status st = db_sink_color_open(&s->color, opt->color, opt->colorspace,
                                          atlas ? DAYBAKE_CS_SRGB : DAYBAKE_CS_LINEAR, kind, err);
-  if (st == DAYBAKE_OK) st = db_mkdir_parents(opt->path, err);
   if (st != DAYBAKE_OK) { sink_stack_destroy(s); return st; }
   *out = daybake_sink_new(atlas ? &sink_atlas_ops : &sink_exr_layers_ops, s, err);
   if (!*out) { sink_stack_destroy(s); return DAYBAKE_E_NOMEM; }

@@ -1,6 +1,10 @@
 /* Preview video sink: scene-linear frames -> colour processor -> quantisation -> libswscale with
  * explicit BT.709 coefficients -> libavcodec (H.264, HEVC, FFV1, ProRes) -> libavformat (.mp4, .mkv,
- * .mov). The file is written as PATH.part and renamed when complete, so a failure leaves nothing. */
+ * .mov). The file is written to a temp file beside PATH (db_temp_open: a fresh name, O_EXCL and
+ * O_NOFOLLOW) and renamed when complete, so a failure leaves nothing. libavformat opens files by
+ * URL itself, and mp4's faststart reopens the URL for its second pass, so it is handed
+ * /proc/self/fd/N of our descriptor: that names the inode we created, never a name in the output
+ * folder someone could swap for a symlink (a custom AVIOContext would not cover the reopen). */
 #define _POSIX_C_SOURCE 200809L /* strdup */
 #include <ctype.h>
 #include <stdarg.h>
@@ -39,7 +43,9 @@ static const struct {
 } codec_table[] = {{"h264", "libx264"}, {"hevc", "libx265"}, {"ffv1", "ffv1"}, {"prores", "prores_ks"}};
 
 typedef struct video_sink {
-  char *path, *part_path;
+  char *path;
+  db_tempfile part; /* the file being written; its fd keeps the inode part_url names */
+  char part_url[64];
   video_codec kind;
   const AVCodec *codec;
   const AVOutputFormat *ofmt;
@@ -113,14 +119,6 @@ static void color_tags(const char *cs, enum AVColorPrimaries *pri, enum AVColorT
   }
 }
 
-static int ends_with_ci(const char *s, const char *suffix) {
-  size_t n = strlen(s), m = strlen(suffix);
-  if (n < m) return 0;
-  for (size_t i = 0; i < m; i++)
-    if (tolower((unsigned char)s[n - m + i]) != tolower((unsigned char)suffix[i])) return 0;
-  return 1;
-}
-
 static void video_release(video_sink *v) {
   if (v->fmt) {
     if (v->fmt->pb) avio_closep(&v->fmt->pb);
@@ -147,12 +145,11 @@ static void video_destroy(void *self) {
   if (!v) return;
   if (v->started) { /* neither finished nor aborted: drop the partial file */
     video_release(v);
-    remove(v->part_path);
+    db_temp_discard(&v->part);
   }
   daybake_color_processor_free(v->proc);
   daybake_color_config_free(v->own_color);
   free(v->path);
-  free(v->part_path);
   free(v);
 }
 
@@ -171,11 +168,11 @@ static daybake_status video_encode(video_sink *v, AVFrame *frame, daybake_error 
     v->pkt->stream_index = v->st->index;
     rc = av_interleaved_write_frame(v->fmt, v->pkt);
     if (rc < 0)
-      return db_fail(err, DAYBAKE_E_IO, "video %s: writing a packet: %s", v->part_path, av_err(rc, eb, sizeof eb));
+      return db_fail(err, DAYBAKE_E_IO, "video %s: writing a packet: %s", v->part.path, av_err(rc, eb, sizeof eb));
   }
 }
 
-/* Encoder, muxer and buffers for frames of this size; the .part file is created here. */
+/* Encoder, muxer and buffers for frames of this size; the temp file is created here. */
 static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake_error *err) {
   char eb[400];
   int rc;
@@ -272,7 +269,13 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
     return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: cannot open encoder %s for %dx%d %s: %s", v->path,
                    v->codec->name, v->enc_w, v->enc_h, av_get_pix_fmt_name(v->pix_fmt), av_err(rc, eb, sizeof eb));
 
-  if ((rc = avformat_alloc_output_context2(&v->fmt, v->ofmt, NULL, v->part_path)) < 0 || !v->fmt)
+  /* the folder too is made here, not at open: opening a sink (validation) touches no disk */
+  daybake_status ts = db_mkdir_parents(v->path, err);
+  if (ts == DAYBAKE_OK) ts = db_temp_open(v->path, &v->part, err);
+  if (ts != DAYBAKE_OK) return db_fail_prefix(err, "video: ");
+  v->started = 1; /* from here on the temp file exists and must be cleaned up */
+  snprintf(v->part_url, sizeof v->part_url, "file:/proc/self/fd/%d", v->part.fd);
+  if ((rc = avformat_alloc_output_context2(&v->fmt, v->ofmt, NULL, v->part_url)) < 0 || !v->fmt)
     return db_fail(err, DAYBAKE_E_NOMEM, "video %s: cannot create the muxer: %s", v->path, av_err(rc, eb, sizeof eb));
   v->fmt->flags |= AVFMT_FLAG_BITEXACT; /* no random UIDs or library versions: reproducible bytes */
   v->st = avformat_new_stream(v->fmt, NULL);
@@ -297,9 +300,9 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
     av_dict_set(&v->st->metadata, "daybake_padding", pad, 0); /* kept by Matroska only */
   }
 
-  if ((rc = avio_open(&v->fmt->pb, v->part_path, AVIO_FLAG_WRITE)) < 0)
-    return db_fail(err, DAYBAKE_E_IO, "video %s: cannot create %s: %s", v->path, v->part_path, av_err(rc, eb, sizeof eb));
-  v->started = 1; /* from here on the .part file exists and must be cleaned up */
+  if ((rc = avio_open(&v->fmt->pb, v->part_url, AVIO_FLAG_WRITE)) < 0)
+    return db_fail(err, DAYBAKE_E_IO, "video %s: cannot open %s through %s: %s", v->path, v->part.path, v->part_url,
+                   av_err(rc, eb, sizeof eb));
   AVDictionary *mux_opts = NULL;
   if (!strcmp(v->ofmt->name, "mp4") || !strcmp(v->ofmt->name, "mov"))
     av_dict_set(&mux_opts, "movflags", "+faststart+write_colr", 0);
@@ -454,7 +457,7 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
   return DAYBAKE_OK;
 }
 
-/* Flush, trailer, close, rename .part to the final name. */
+/* Flush, trailer, close, rename the temp file to the final name. */
 static daybake_status video_close(video_sink *v, daybake_error *err) {
   char eb[400];
   daybake_status s = video_encode(v, NULL, err);
@@ -462,9 +465,8 @@ static daybake_status video_close(video_sink *v, daybake_error *err) {
   int rc = av_write_trailer(v->fmt);
   if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: writing the trailer: %s", v->path, av_err(rc, eb, sizeof eb));
   rc = avio_closep(&v->fmt->pb);
-  if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: closing: %s", v->part_path, av_err(rc, eb, sizeof eb));
-  if (rename(v->part_path, v->path) != 0)
-    return db_fail(err, DAYBAKE_E_IO, "video %s: cannot rename %s to it", v->path, v->part_path);
+  if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: closing: %s", v->part.path, av_err(rc, eb, sizeof eb));
+  if (db_temp_commit(&v->part, v->path, err) != DAYBAKE_OK) return db_fail_prefix(err, "video: ");
   video_release(v);
   v->started = 0;
   return DAYBAKE_OK;
@@ -473,11 +475,11 @@ static daybake_status video_close(video_sink *v, daybake_error *err) {
 static daybake_status video_finish(void *self, daybake_error *err) {
   video_sink *v = self;
   if (!v->started || v->frames == 0) {
-    if (v->started) { video_release(v); remove(v->part_path); v->started = 0; }
+    if (v->started) { video_release(v); db_temp_discard(&v->part); v->started = 0; }
     return db_fail(err, DAYBAKE_E_INVALID, "video %s: no frames were sent; nothing written", v->path);
   }
   daybake_status s = video_close(v, err);
-  if (s != DAYBAKE_OK) { video_release(v); remove(v->part_path); v->started = 0; }
+  if (s != DAYBAKE_OK) { video_release(v); db_temp_discard(&v->part); v->started = 0; }
   return s;
 }
 
@@ -493,7 +495,7 @@ static void video_abort(void *self) {
              (long long)v->frames, e.message);
   }
   video_release(v);
-  remove(v->part_path);
+  db_temp_discard(&v->part);
   v->started = 0;
 }
 
@@ -512,9 +514,9 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
   const char *path = opt->path;
   video_codec kind;
   const char *muxer;
-  if (ends_with_ci(path, ".mp4")) { kind = VC_H264; muxer = "mp4"; }
-  else if (ends_with_ci(path, ".mkv")) { kind = VC_FFV1; muxer = "matroska"; }
-  else if (ends_with_ci(path, ".mov")) { kind = VC_PRORES; muxer = "mov"; }
+  if (db_has_ext(path, ".mp4")) { kind = VC_H264; muxer = "mp4"; }
+  else if (db_has_ext(path, ".mkv")) { kind = VC_FFV1; muxer = "matroska"; }
+  else if (db_has_ext(path, ".mov")) { kind = VC_PRORES; muxer = "mov"; }
   else return db_fail(err, DAYBAKE_E_INVALID, "video '%s': unknown container (use .mp4, .mkv or .mov)", path);
   if (opt->codec && *opt->codec) {
     int found = 0;
@@ -558,10 +560,8 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
   if (opt->max_size < 0) { video_destroy(v); return db_fail(err, DAYBAKE_E_INVALID, "output.video_size: %d (0 = full size, or pixels)", opt->max_size); }
   v->max_size = opt->max_size;
   v->path = strdup(path);
-  size_t plen = strlen(path) + 6;
-  v->part_path = malloc(plen);
-  if (!v->path || !v->part_path) { video_destroy(v); return db_fail(err, DAYBAKE_E_NOMEM, "video %s: out of memory", path); }
-  snprintf(v->part_path, plen, "%s.part", path);
+  v->part.fd = -1;
+  if (!v->path) { video_destroy(v); return db_fail(err, DAYBAKE_E_NOMEM, "video %s: out of memory", path); }
 
   const char *cs = opt->colorspace && *opt->colorspace ? opt->colorspace : DAYBAKE_CS_VIDEO;
   snprintf(v->colorspace, sizeof v->colorspace, "%s", cs);
@@ -582,7 +582,6 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
     return s;
   }
   if (daybake_color_processor_is_noop(v->proc)) { daybake_color_processor_free(v->proc); v->proc = NULL; }
-  if ((s = db_mkdir_parents(path, err)) != DAYBAKE_OK) { video_destroy(v); return s; }
 
   *out = daybake_sink_new(&video_ops, v, err);
   if (!*out) { video_destroy(v); return err ? err->status : DAYBAKE_E_NOMEM; }

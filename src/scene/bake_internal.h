@@ -38,9 +38,11 @@ void scene_geo_free(scene_geo *geo);
 const daybake_raster_geo *scene_raster_geo(const scene_geo *geo, const daybake_heightmap *hm, int holes_kept,
                                            daybake_raster_geo *out);
 
-daybake_status scene_load_terrain(const daybake_scene *sc, daybake_heightmap *hm, daybake_error *err);
+/* max_samples, max_frames: the limits (0 = the defaults in daybake/error.h). */
+daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
+                                  daybake_error *err);
 void scene_site(const daybake_scene *sc, daybake_site *site);
-daybake_status scene_sun_frames(const daybake_scene *sc, daybake_sun_frame **frames, int *count,
+daybake_status scene_sun_frames(const daybake_scene *sc, int max_frames, daybake_sun_frame **frames, int *count,
                                 char *warning, int warning_size, daybake_error *err);
 void scene_decide_models(const daybake_scene *sc, const daybake_heightmap *hm,
                          const daybake_sun_frame *frames, int count, scene_models *m);

@@ -20,7 +20,6 @@
 
 /* Samples GDAL may hand over in one read: 2^30 (4 GiB of float heights), checked against the
  * size the file declares before anything is allocated. */
-#define GDAL_MAX_SAMPLES ((size_t)1 << 30)
 
 /* Image formats OpenImageIO reads itself; GDAL reads them only when georeferenced (a world file
  * or .aux.xml) or for a band other than the first, so plain images keep OpenImageIO's reading. */
@@ -269,17 +268,19 @@ static GDALDataType gdal_type(terrain_sample_type t) {
   return GDT_Float64;
 }
 
-static daybake_status read_band(GDALDatasetH ds, const char *path, int band, terrain_image *img, db_gdal_msgs *m,
-                                daybake_error *err) {
+static daybake_status read_band(GDALDatasetH ds, const char *path, int band, long long max_samples,
+                                terrain_image *img, db_gdal_msgs *m, daybake_error *err) {
   int nb = GDALGetRasterCount(ds);
   if (band < 1 || band > nb)
     return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d: heightmap '%s' has %d band(s)", band, path, nb);
   int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
   if (w <= 0 || h <= 0)
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' has no samples (%d x %d)", path, w, h);
-  if ((size_t)w > GDAL_MAX_SAMPLES / (size_t)h)
-    return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' declares %d x %d samples, more than the %zu daybake reads",
-                   path, w, h, GDAL_MAX_SAMPLES);
+  long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  if ((double)w * (double)h > (double)limit)
+    return db_fail(err, DAYBAKE_E_INVALID,
+                   "terrain: heightmap '%s' declares %d x %d samples, more than the image size limit of %lld "
+                   "(raise it with --max-image-samples)", path, w, h, limit);
   GDALRasterBandH b = GDALGetRasterBand(ds, band);
   GDALDataType dt = GDALGetRasterDataType(b);
   terrain_sample_type type;
@@ -305,7 +306,8 @@ static daybake_status read_band(GDALDatasetH ds, const char *path, int band, ter
   return DAYBAKE_OK;
 }
 
-daybake_status terrain_gdal_read_band(const char *path, int band, terrain_image *img, daybake_error *err) {
+daybake_status terrain_gdal_read_band(const char *path, int band, long long max_samples, terrain_image *img,
+                                      daybake_error *err) {
   memset(img, 0, sizeof *img);
   db_gdal_msgs m;
   db_gdal_begin(&m);
@@ -314,7 +316,7 @@ daybake_status terrain_gdal_read_band(const char *path, int band, terrain_image 
   if (!ds) {
     st = db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is not a raster GDAL can open: %s", path, db_gdal_text(&m));
   } else {
-    st = read_band(ds, path, band, img, &m, err);
+    st = read_band(ds, path, band, max_samples, img, &m, err);
     GDALClose(ds);
   }
   db_gdal_end();
