@@ -25,6 +25,9 @@ typedef struct daybake_video_options {
   int max_size;              /* > 0: frames whose longer side exceeds it are scaled down (area filter)
                                 to that longest side, the other in proportion, rounded to what the
                                 pixel format needs; 0: encoded at the frame size */
+  int width, height, channels; /* > 0: the frames' size, known in advance: the encoder is opened
+                                  (and refuses a size it cannot encode) here, before any file or
+                                  frame exists; 0: at the first frame */
 } daybake_video_options;
 
 /* Checks the options, the encoder and the colour processor; creates no file or folder. The file is

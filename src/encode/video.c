@@ -173,9 +173,12 @@ static daybake_status video_encode(video_sink *v, AVFrame *frame, daybake_error 
 }
 
 /* Encoder, muxer and buffers for frames of this size; the temp file is created here. */
-static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake_error *err) {
+/* The sizes and the opened encoder for frames of width x height x channels: no file yet. */
+static daybake_status video_open_encoder(video_sink *v, int width, int height, int channels, daybake_error *err) {
   char eb[400];
   int rc;
+  daybake_frame dims = {.width = width, .height = height, .channels = channels};
+  const daybake_frame *f = &dims;
   v->width = f->width;
   v->height = f->height;
   v->channels = f->channels;
@@ -268,6 +271,15 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
   if ((rc = avcodec_open2(e, v->codec, NULL)) < 0)
     return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: cannot open encoder %s for %dx%d %s: %s", v->path,
                    v->codec->name, v->enc_w, v->enc_h, av_get_pix_fmt_name(v->pix_fmt), av_err(rc, eb, sizeof eb));
+  return DAYBAKE_OK;
+}
+
+static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake_error *err) {
+  char eb[400];
+  int rc;
+  daybake_status es = v->enc ? DAYBAKE_OK : video_open_encoder(v, f->width, f->height, f->channels, err);
+  if (es != DAYBAKE_OK) return es;
+  AVCodecContext *e = v->enc;
 
   /* the folder too is made here, not at open: opening a sink (validation) touches no disk */
   daybake_status ts = db_mkdir_parents(v->path, err);
@@ -401,7 +413,7 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
   if (!f || !f->pixels || f->width <= 0 || f->height <= 0 || (f->channels != 1 && f->channels != 3))
     return db_fail(err, DAYBAKE_E_INVALID, "video %s: frame %d: needs pixels, a positive size and 1 or 3 channels",
                    v->path, f ? f->info.index : -1);
-  if (!v->started) {
+  if (!v->started && (!v->enc || (f->width == v->width && f->height == v->height && f->channels == v->channels))) {
     daybake_status s = video_start(v, f, err);
     if (s != DAYBAKE_OK) return s;
   } else if (f->width != v->width || f->height != v->height || f->channels != v->channels) {
@@ -582,6 +594,11 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
     return s;
   }
   if (daybake_color_processor_is_noop(v->proc)) { daybake_color_processor_free(v->proc); v->proc = NULL; }
+  if (opt->width > 0 && opt->height > 0 && (opt->channels == 1 || opt->channels == 3) &&
+      (s = video_open_encoder(v, opt->width, opt->height, opt->channels, err)) != DAYBAKE_OK) {
+    video_destroy(v);
+    return s;
+  }
 
   *out = daybake_sink_new(&video_ops, v, err);
   if (!*out) { video_destroy(v); return err ? err->status : DAYBAKE_E_NOMEM; }

@@ -316,7 +316,7 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
     daybake_status s = join_out(paths[i], sizeof paths[i], dir, rel[i], err);
     if (s != DAYBAKE_OK) return db_fail_prefix(err, "%s: ", keys[i]);
     st->named[st->nnamed] = (out_name){keys[i], ""};
-    snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%s", rel[i]);
+    snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%.*s", (int)sizeof st->named[0].name - 1, rel[i]);
   }
   db_buf j = {0};
   db_buf_puts(&j, "{\"hours\": ");
@@ -353,6 +353,9 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     vo.colorspace = nonempty(sc->output.video_colorspace);
     vo.overlay = sc->output.overlay;
     vo.max_size = sc->output.video_size;
+    vo.width = st->hm.width; /* the encoder is opened now: a size it refuses fails before any file */
+    vo.height = st->hm.height;
+    vo.channels = m->channels;
     daybake_sink *v;
     if ((s = daybake_sink_video_open(&vo, &v, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.video: ");
     st->sinks[st->nsinks++] = v;

@@ -71,7 +71,7 @@ grep -q "'..'" "$t/err.txt" || fail "dotdot message: $(cat "$t/err.txt")"
 [ -z "$(ls "$t"/escape_* 2>/dev/null)" ] || fail "wrote outside the folder"
 bad atlas --set terrain.size=1024 --set output.images= --set output.texture_array=a.atlas.png --set sun.step=2
 grep -q "max-image-samples" "$t/err.txt" || fail "atlas limit: $(cat "$t/err.txt")"
-# -- an encoder that refuses the first frame (65536 x 2 for H.264) does so before any frame file
+# -- an encoder that refuses the first frame (65536 x 2 for H.264, at the full size) does so before any frame file
 py "$t/wide.png" <<'PY'
 import struct, sys, zlib
 def chunk(t, d): return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
@@ -80,7 +80,7 @@ raw = b"".join(b"\x00" + bytes((x // 256) % 256 for x in range(w)) for _ in rang
 open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
                               + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 PY
-run "$DAYBAKE_BIN" bake "${base[@]}" --set terrain.heightmap="$t/wide.png" --set terrain.cell_size=30 --set output.video=p.mp4 --out "$t/new/x"
+run "$DAYBAKE_BIN" bake "${base[@]}" --set terrain.heightmap="$t/wide.png" --set terrain.cell_size=30 --set output.video=p.mp4 --set output.video_size=full --out "$t/new/x"
 [ "$rc" != 0 ] && grep -q "p.mp4" "$t/err.txt" && [ ! -e "$t/new" ] || fail "65536-wide MP4: rc $rc, $(ls -R "$t/new" 2>&1 | head -3) $(cat "$t/err.txt")"
 # -- one frame-count limit for sun.step and sun.frames, named in the message
 run "$DAYBAKE_BIN" bake "${base[@]}" --set sun.step=0.001 --out "$t/new/x"

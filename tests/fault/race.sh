@@ -7,8 +7,10 @@ slow=(--set terrain.size=64 --set sun.step=12 --set output.images=frames/f_%04d.
 for trial in 1 2; do
   rm -rf "$o"
   "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" 2>"$t/a.txt" & a=$!
-  for _ in $(seq 100); do [ -s "$o/manifest.json" ] && break; sleep 0.05; done
-  set +e; "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" 2>"$t/b.txt"; rb=$?; wait $a; ra=$?; set -e
+  for _ in $(seq 200); do [ -s "$o/manifest.json" ] && break; sleep 0.02; done
+  # Stopped while it holds the folder, so the race does not depend on how fast a bake is.
+  kill -STOP $a 2>/dev/null || fail "trial $trial: the first bake finished before the second started"
+  set +e; "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" 2>"$t/b.txt"; rb=$?; kill -CONT $a; wait $a; ra=$?; set -e
   [ "$ra" = 0 ] || fail "trial $trial: the first bake failed: $(cat "$t/a.txt")"
   [ "$rb" != 0 ] || fail "trial $trial: the second bake into the same folder was not refused"
   grep -q "process $a" "$t/b.txt" || fail "trial $trial: the refusal does not name process $a: $(cat "$t/b.txt")"

@@ -204,7 +204,7 @@ static void spacing_and_errors(void) {
   /* A tiny step: the message bounds the count instead of printing a 300-digit number. */
   sp = make_span("2026-06-01", "+02:00", "10:00", "11:00", 1e-300, 0);
   CHECK(daybake_sun_frames(&s, &sp, &f, &n, warning, sizeof warning, &err) == DAYBAKE_E_INVALID);
-  CHECK_MSG(strstr(err.message, "more than 1000000 frames") && strlen(err.message) < 160, "%s", err.message);
+  CHECK_MSG(strstr(err.message, "more than the frame limit") && strlen(err.message) < 160, "%s", err.message);
   /* Leap day accepted (2023-02-29 is rejected by the date parser, see test_timezone). */
   sp = make_span("2024-02-29", "Europe/Paris", "sunrise", "sunset", 60.0, 0);
   CHECK_OK(daybake_sun_frames(&s, &sp, &f, &n, warning, sizeof warning, &err), &err);
