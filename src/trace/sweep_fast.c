@@ -446,8 +446,9 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
     if (fr.st > 0) hi = nn - jmax; else if (fr.st < 0) lo = jmax;
     if (1 - fr.o > lo) lo = 1 - fr.o;
     if (nn - fr.o - 2 < hi) hi = nn - fr.o - 2;
+    /* n_begin <= v_lo <= v_hi <= n_end: on a line shorter than the reach (one or two samples
+     * wide) the interior is empty and every sample takes the scalar path, never past n_end. */
     int v_lo = lo > n_begin ? lo : n_begin, v_hi = hi < n_end ? hi : n_end;
-    if (v_hi < v_lo) v_hi = v_lo;
     if (v_lo > n_end) v_lo = n_end;
     if (v_hi < v_lo) v_hi = v_lo;
     const float *Ls[SF_NEAR_STEPS * 4 + 1];
