@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/resource.h>
 
+#include "cli/bench_load.h"
 #include "cli/bench_models.h"
 #include "cli/bench_report.h"
 #include "cli/commands.h"
@@ -29,7 +30,7 @@ static void bench_usage(FILE *f) {
         "                      [--height-offset O] | --size N [--relief M]] [--methods LIST]\n"
         "                      [--elevations LIST] [--azimuths LIST] [--repeat N] [--soft] [--day]\n"
         "                      [--horizon-tolerances LIST] [--json FILE] [--plot FILE.svg|.png] [--threads N]\n"
-        "                      [--ref-rows N]\n"
+        "                      [--ref-rows N] [--load N]\n"
         "       daybake bench --models [...]   (effect of each optional model, see --models --help)\n"
         "Times each tracer method per frame (median of --repeat runs) and compares it with the exact\n"
         "reference measured in the same run: % of sun-facing samples (N.L > 0.05) whose shadow differs,\n"
@@ -48,6 +49,7 @@ static void bench_usage(FILE *f) {
         "                   \"horizon tol=T K=N own|even (day)\" with N the azimuths precomputed\n"
         "  --ref-rows N     rows the reference runs on for maps over 1024^2 (default 128; 0 = all)\n"
         "  --threads N      OpenMP threads (default: all)\n"
+        "  --load N         N busy threads competing for the CPUs while it measures (default 0)\n"
         "  --json FILE      every row as JSON\n"
         "  --plot FILE      error against time per frame (log-log), .svg or .png (860x560)\n", f);
 }
@@ -167,7 +169,7 @@ static void bench_compare(const daybake_heightmap *hm, const bench_rows *br, con
 int cmd_bench(int argc, char **argv) {
   const char *hm_path = NULL, *json_path = NULL, *plot_path = NULL;
   double cell = 0, cell_y = 0, hscale = 0, hoffset = 0, relief = 2000;
-  int size = 0, repeat = 3, threads = 0, soft = 0, day = 0, ref_rows = BENCH_REF_ROWS;
+  int size = 0, repeat = 3, threads = 0, load = 0, soft = 0, day = 0, ref_rows = BENCH_REF_ROWS;
   double els[64] = {2, 5, 10, 20, 45, 70}, azs[64] = {90, 135, 213.7, 290}, tols[64];
   int nel = 6, naz = 4, ntol = 0;
   daybake_method methods[16];
@@ -193,6 +195,7 @@ int cmd_bench(int argc, char **argv) {
     else if (strcmp(a, "--azimuths") == 0) { NEED_VALUE(); if ((naz = bench_parse_list(v, azs, 64)) <= 0) { cli_error("bench: --azimuths '%s' is not a list of numbers", v); return 2; } }
     else if (strcmp(a, "--repeat") == 0) { NEED_VALUE(); if (cli_parse_int(v, &repeat) || repeat < 1 || repeat > 1000) { cli_error("bench: --repeat '%s' is not in [1, 1000]", v); return 2; } }
     else if (strcmp(a, "--threads") == 0) { NEED_VALUE(); if (cli_parse_int(v, &threads) || threads < 1 || threads > 1024) { cli_error("bench: --threads '%s' is not in [1, 1024]", v); return 2; } }
+    else if (strcmp(a, "--load") == 0) { NEED_VALUE(); if (cli_parse_int(v, &load) || load < 0 || load > BENCH_LOAD_MAX) { cli_error("bench: --load '%s' is not in [0, %d]", v, BENCH_LOAD_MAX); return 2; } }
     else if (strcmp(a, "--ref-rows") == 0) { NEED_VALUE(); if (cli_parse_int(v, &ref_rows) || ref_rows < 0) { cli_error("bench: --ref-rows '%s' is not a count", v); return 2; } }
     else if (strcmp(a, "--horizon-tolerances") == 0) { NEED_VALUE(); if ((ntol = bench_parse_list(v, tols, 64)) <= 0) { cli_error("bench: --horizon-tolerances '%s' is not a list of numbers", v); return 2; } }
     else if (strcmp(a, "--json") == 0) { NEED_VALUE(); json_path = v; }
@@ -257,6 +260,10 @@ int cmd_bench(int argc, char **argv) {
     printf("reference on %d of %d rows (every %d-th row from %d); its time is scaled by %.2f to the whole map; errors are measured on those rows for every method\n",
            br.count, H, br.step, br.step / 2, (double)H / br.count);
   int status = 0;
+  if (load) {
+    if (bench_load_start(load) != 0) { cli_error("bench: could not start %d load threads", load); status = 1; goto done; }
+    printf("load: %d busy threads compete for the CPUs while every row is measured\n", load);
+  }
 
   if (!day) {
     for (int sm = 0; sm <= soft; sm++) {
@@ -437,6 +444,7 @@ int cmd_bench(int argc, char **argv) {
   if (plot_path && bench_report_plot(&rep, plot_path, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); status = 1; }
 
 done:
+  bench_load_stop();
   bench_report_free(&rep);
   surf_blockmax_free(&bm);
   free(ref); free(vis); free(slope); free(br.rows);
