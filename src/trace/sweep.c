@@ -30,13 +30,13 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <omp.h>
-#include <sched.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "trace/surface.h"
 #include "trace/sweep_geom.h"
+#include "trace/sweep_sync.h"
 
 /* Exact near-field steps. One suffices once 2 and 3 run: measured 0.000-0.003% with 1, 2 or 3. */
 #define SWEEP_NEAR_STEPS 1
@@ -136,8 +136,8 @@ static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, con
    * finished reading line k-2, whose slot line k overwrites. */
   int nthreads = trace_threads(opt);
   if (nthreads > nn / 64) nthreads = nn / 64 > 1 ? nn / 64 : 1;
-  int *progress = db_calloc((size_t)nthreads * SWEEP_PROGRESS_STRIDE, sizeof(int), err);
-  if (!progress) { free(ring); return DAYBAKE_E_NOMEM; }
+  sweep_sync sync;
+  if (sweep_sync_init(&sync, nthreads, 0, err) != DAYBAKE_OK) { free(ring); return DAYBAKE_E_NOMEM; }
 
 #pragma omp parallel num_threads(nthreads)
   {
@@ -145,8 +145,9 @@ static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, con
   const int n_begin = (int)((long)nn * me / T), n_end = (int)((long)nn * (me + 1) / T);
   const int left = me > 0 ? me - 1 : (edge == DAYBAKE_EDGE_WRAP ? T - 1 : -1);
   const int right = me + 1 < T ? me + 1 : (edge == DAYBAKE_EDGE_WRAP ? 0 : -1);
+  long slept = 0;
   for (long k = 0; k < nsteps; k++) {
-    sweep_wait_neighbours(progress, left, right, k);
+    sweep_sync_wait(&sync, me, left, right, k, &slept); /* only SWEEP_SYNC_GO without solo */
     long mv = mv_first - (long)g.sa * k;
     int in_map = mv >= 0 && mv < g.nm;
     float *E = ring + (size_t)(k % nslot) * (size_t)nn * 2;
@@ -252,10 +253,10 @@ static daybake_status sweep_shadow(void *state, const daybake_heightmap *hm, con
         visibility[idx] = v;
       }
     }
-    sweep_publish_line(progress, me, k);
+    sweep_sync_publish(&sync, me, k);
   }
   }
-  free(progress);
+  sweep_sync_free(&sync);
   free(ring);
   return DAYBAKE_OK;
 }

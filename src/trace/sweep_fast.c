@@ -26,8 +26,10 @@
  * Layout: lines must be contiguous to vectorise, so an x-major frame reads a transposed copy of
  * the heights kept by the tracer (4 bytes per sample) and keeps its last SF_TILE columns in a ring
  * that is written out in transposed 4 x 4 blocks; y-major frames write their rows in place.
- * Parallel: threads own chunks of each line and wait only for their neighbours (as sweep.c);
- * every sample depends only on the previous line, so the bytes do not depend on the threads.
+ * Parallel: threads own chunks of each line and wait only for their neighbours (sweep_sync.h:
+ * a short spin, then asleep); a thread that has slept over a millisecond in all takes the rest of
+ * the frame over alone, so that other work on the machine costs one hand-over, not one per line.
+ * Every sample depends only on the previous line, so the bytes do not depend on the threads.
  * Edges: clamp and wrap start the sweep beyond the sun-side edge (as sweep.c does) and map minor
  * indices through the edge mode, which is exact for both (beyond a clamped minor edge every ray
  * sees the edge line's surface). Holes: a cell with a NaN corner has no surface; H propagates
@@ -36,7 +38,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <omp.h>
-#include <sched.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -46,6 +47,7 @@
 
 #include "trace/surface.h"
 #include "trace/sweep_geom.h"
+#include "trace/sweep_sync.h"
 
 /* "No surface on this ray": finite, so that 0 * SF_NONE stays a number in the interpolation. */
 #define SF_NONE (-1e30f)
@@ -327,6 +329,8 @@ static inline void sf_finish(const sf_frame *f, float z0, float best, float bu, 
 
 static int sf_max_isa = 3;
 void trace_sweepfast_set_max_isa(int level) { sf_max_isa = level; }
+static long sf_handover_line = -1;
+void trace_sweepfast_set_handover_line(long line) { sf_handover_line = line; }
 
 /* The widest kernel this CPU runs (and sf_max_isa allows): 3 AVX-512, 2 AVX2, 1 SSE2 or none. */
 static int sf_isa(void) {
@@ -372,6 +376,16 @@ static void sf_ring_flush(const float *ring, size_t stride, long blk, int lo, in
   for (; n < n1; n++)
     for (int c = lo; c <= hi; c++) vis[(size_t)n * (size_t)W + (size_t)c] = ring[(size_t)(c - base) * stride + (size_t)n];
 }
+
+/* One thread's share of every line (or, after a hand-over, the solo thread's record of it):
+ * samples n_begin..n_end-1, vectorised v_lo..v_hi-1, its block of the column ring, and the
+ * next line it needs. */
+typedef struct sf_chunk {
+  int n_begin, n_end, v_lo, v_hi;
+  long ring_blk;
+  int ring_lo, ring_hi;
+  long next;
+} sf_chunk;
 
 static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const daybake_trace_options *opt,
                                 const trace_sun *sun, float *visibility, daybake_error *err) {
@@ -432,30 +446,76 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   const int isa = sf_isa();
   int nthreads = trace_threads(opt);
   if (nthreads > nn / 256) nthreads = nn / 256 > 1 ? nn / 256 : 1;
-  int *progress = db_calloc((size_t)nthreads * SWEEP_PROGRESS_STRIDE, sizeof(int), err);
-  if (!progress) { free(buf); free(ring); return DAYBAKE_E_NOMEM; }
+  sweep_sync sync;
+  if (sweep_sync_init(&sync, nthreads, 1, err) != DAYBAKE_OK) { free(buf); free(ring); return DAYBAKE_E_NOMEM; }
+  sync.force_line = sf_handover_line;
+
+  /* Each thread's chunk of every line; a solo thread (sweep_sync.h) continues the others'. */
+  sf_chunk *chunks = db_calloc((size_t)nthreads, sizeof *chunks, err);
+  if (!chunks) { sweep_sync_free(&sync); free(buf); free(ring); return DAYBAKE_E_NOMEM; }
+
+  /* Interior: every index a sample reads lies in [0, nn). */
+  int lo = 0, hi = nn;
+  if (fr.st > 0) hi = nn - jmax; else if (fr.st < 0) lo = jmax;
+  if (1 - fr.o > lo) lo = 1 - fr.o;
+  if (nn - fr.o - 2 < hi) hi = nn - fr.o - 2;
+  for (int q = 0; q < nthreads; q++) {
+    sf_chunk *cq = &chunks[q];
+    cq->n_begin = (int)((long)nn * q / nthreads);
+    cq->n_end = (int)((long)nn * (q + 1) / nthreads);
+    /* n_begin <= v_lo <= v_hi <= n_end: on a line shorter than the reach (one or two samples
+     * wide) the interior is empty and every sample takes the scalar path, never past n_end. */
+    cq->v_lo = lo > cq->n_begin ? lo : cq->n_begin;
+    cq->v_hi = hi < cq->n_end ? hi : cq->n_end;
+    if (cq->v_lo > cq->n_end) cq->v_lo = cq->n_end;
+    if (cq->v_hi < cq->v_lo) cq->v_hi = cq->v_lo;
+    cq->ring_blk = -1;
+    cq->ring_lo = 0;
+    cq->ring_hi = -1;
+    cq->next = 0;
+  }
 
 #pragma omp parallel num_threads(nthreads)
   {
-    const int T = omp_get_num_threads(), me = omp_get_thread_num();
-    const int n_begin = (int)((long)nn * me / T), n_end = (int)((long)nn * (me + 1) / T);
+    const int T = nthreads, me = omp_get_thread_num();
     const int left = me > 0 ? me - 1 : (edge == DAYBAKE_EDGE_WRAP ? T - 1 : -1);
     const int right = me + 1 < T ? me + 1 : (edge == DAYBAKE_EDGE_WRAP ? 0 : -1);
-    /* Interior: every index a sample reads lies in [0, nn). */
-    int lo = 0, hi = nn;
-    if (fr.st > 0) hi = nn - jmax; else if (fr.st < 0) lo = jmax;
-    if (1 - fr.o > lo) lo = 1 - fr.o;
-    if (nn - fr.o - 2 < hi) hi = nn - fr.o - 2;
-    /* n_begin <= v_lo <= v_hi <= n_end: on a line shorter than the reach (one or two samples
-     * wide) the interior is empty and every sample takes the scalar path, never past n_end. */
-    int v_lo = lo > n_begin ? lo : n_begin, v_hi = hi < n_end ? hi : n_end;
-    if (v_lo > n_end) v_lo = n_end;
-    if (v_hi < v_lo) v_hi = v_lo;
     const float *Ls[SF_NEAR_STEPS * 4 + 1];
-    long ring_blk = -1;
-    int ring_lo = 0, ring_hi = -1;
-    for (long k = 0; k < nsteps; k++) {
-      sweep_wait_neighbours(progress, left, right, k);
+    long slept = 0, sline = 0;
+    /* A smaller team than asked for (a nested region): its first thread runs every chunk. */
+    const int short_team = omp_get_num_threads() != T;
+    int solo = short_team, sc = 0;
+    for (;;) {
+      if (short_team && me != 0) break;
+      int c;
+      long k;
+      if (!solo) {
+        c = me;
+        k = chunks[me].next;
+        if (k >= nsteps) break;
+        const int r = sweep_sync_wait(&sync, me, left, right, k, &slept);
+        if (r == SWEEP_SYNC_STOP) break;
+        if (r == SWEEP_SYNC_SOLO) {
+          solo = 1;
+          sweep_sync_await_stopped(&sync, T - 1);
+          sline = nsteps;
+          for (int q = 0; q < T; q++) if (chunks[q].next < sline) sline = chunks[q].next;
+          sc = 0;
+          continue;
+        }
+      } else {
+        /* Line by line over every chunk not yet that far. */
+        while (sline < nsteps && (sc >= T || chunks[sc].next > sline)) {
+          if (sc >= T) { sc = 0; sline++; } else sc++;
+        }
+        if (sline >= nsteps) break;
+        c = sc;
+        k = sline;
+      }
+      sf_chunk *const cc = &chunks[c];
+      const int n_begin = cc->n_begin, n_end = cc->n_end, v_lo = cc->v_lo, v_hi = cc->v_hi;
+      long ring_blk = cc->ring_blk;
+      int ring_lo = cc->ring_lo, ring_hi = cc->ring_hi;
       const long mv = mv_first - (long)g.sa * k;
       const int in_map = mv >= 0 && mv < nm;
       for (int s = 0; s <= K; s++) {
@@ -610,14 +670,27 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
           }
         }
       }
-      sweep_publish_line(progress, me, k);
+      cc->ring_blk = ring_blk;
+      cc->ring_lo = ring_lo;
+      cc->ring_hi = ring_hi;
+      cc->next = k + 1;
+      if (!solo) sweep_sync_publish(&sync, me, k);
     }
-    if (g.x_major) sf_ring_flush(ring, (size_t)nn, ring_blk, ring_lo, ring_hi, n_begin, n_end, visibility, W);
+    /* A chunk's last columns go out once it is complete: by its own thread, or the solo one. */
+    for (int q = solo ? 0 : me; q < (solo ? T : me + 1); q++) {
+      sf_chunk *cq = &chunks[q];
+      if (g.x_major && cq->next >= nsteps) {
+        sf_ring_flush(ring, (size_t)nn, cq->ring_blk, cq->ring_lo, cq->ring_hi, cq->n_begin, cq->n_end, visibility, W);
+        cq->ring_blk = -1; /* flushed once */
+      }
+    }
 #ifdef __SSE2__
     _mm_sfence(); /* the streamed rows are complete before the frame is returned */
 #endif
+    if (!solo && !short_team) sweep_sync_stopped(&sync);
   }
-  free(progress);
+  free(chunks);
+  sweep_sync_free(&sync);
   free(buf);
   free(ring);
   return DAYBAKE_OK;

@@ -13,7 +13,6 @@
 #define DAYBAKE_SWEEP_GEOM_H
 
 #include <math.h>
-#include <sched.h>
 #include <stdint.h>
 #include <stddef.h>
 
@@ -219,9 +218,6 @@ static inline double sweep_steps_to_rise(const sweep_geom *g, double relief) {
   return g->rise > 0 ? relief / g->rise : INFINITY;
 }
 
-/* Line-by-line pipelining between threads (sweep and sweepfast): thread `me` owns a chunk of every
- * line and may start line k once both neighbouring chunks (left, right; -1 = none) have finished
- * line k - 1, which is all a sample of line k reads. No barrier per line. */
 /* Steps beyond the sun-side edge that a clamp or wrap map needs before every ray has risen above
  * the relief (so the virtual lines before the map have converged): near_steps + 1 more than the
  * rise takes, at most SWEEP_MAX_EXTENSION_MAPS map lengths (a sun on the horizon never rises) and
@@ -238,41 +234,6 @@ static inline long sweep_extension_steps(const daybake_heightmap *hm, const swee
   if (!isfinite(u)) return cap;
   double steps = ceil(u) + near_steps + 1;
   return steps > (double)cap ? cap : (long)steps;
-}
-
-/* Each thread's counter sits on its own cache line: with two counters on one line every publish
- * stole the line its neighbour was reading. Allocate nthreads * SWEEP_PROGRESS_STRIDE ints. */
-#define SWEEP_PROGRESS_STRIDE 16
-/* Waiting: a line's chunk takes microseconds, about what one sched_yield costs, so a wait spins
- * (with the pause hint) for a while before it yields the core to someone else. */
-#define SWEEP_SPINS_BEFORE_YIELD 4096
-static inline void sweep_wait_neighbours(int *progress, int left, int right, long k) {
-  if (k == 0) return;
-  for (int spins = 0;; spins++) {
-    int lp = INT32_MAX, rp = INT32_MAX;
-    if (left >= 0) {
-#pragma omp atomic read
-      lp = progress[left * SWEEP_PROGRESS_STRIDE];
-    }
-    if (right >= 0) {
-#pragma omp atomic read
-      rp = progress[right * SWEEP_PROGRESS_STRIDE];
-    }
-    if (lp >= k && rp >= k) break;
-    if (spins < SWEEP_SPINS_BEFORE_YIELD) {
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-    } else {
-      sched_yield();
-    }
-  }
-#pragma omp flush
-}
-static inline void sweep_publish_line(int *progress, int me, long k) {
-#pragma omp flush
-#pragma omp atomic write
-  progress[me * SWEEP_PROGRESS_STRIDE] = (int)(k + 1);
 }
 
 #endif

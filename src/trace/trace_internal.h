@@ -55,4 +55,10 @@ extern const trace_method_ops trace_sweepfast_ops;
  * and for timing the two. Process-wide: not to be changed while frames are traced. */
 void trace_sweepfast_set_max_isa(int level);
 
+/* sweepfast's hand-over to one thread (sweep_sync.h) happens only when other work takes the cores;
+ * a line >= 0 makes the first waiting thread take the frame over from that line on, so that the
+ * test of its bytes (tests/trace/test_sweepfast.c) does not depend on the machine's load; -1 (the
+ * default) leaves it to the measured waits. Process-wide, for tests only. */
+void trace_sweepfast_set_handover_line(long line);
+
 #endif

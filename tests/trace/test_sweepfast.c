@@ -50,7 +50,44 @@ static void check_vector_widths(void) {
   daybake_heightmap_free(&hm);
 }
 
+/* The hand-over to one thread (other work on the machine) from the first line, a line inside the
+ * first column block, and later lines, with 2-4 threads, on x-major and y-major frames and every
+ * edge mode: the bytes of one thread. */
+static void check_handover(void) {
+  daybake_terrain_options to;
+  daybake_terrain_options_default(&to);
+  to.cell_size = 30;
+  to.height_scale = 1500;
+  daybake_heightmap hm;
+  daybake_error err;
+  CHECK_OK(daybake_heightmap_generate(1030, 800, 3, &to, &hm, &err), &err);
+  const size_t n = (size_t)hm.width * (size_t)hm.height;
+  float *one = malloc(n * sizeof(float)), *many = malloc(n * sizeof(float));
+  const double azs[] = {90, 290, 200.5, 17};
+  const long lines[] = {0, 1, 7, 300};
+  for (int ee = 0; ee < 3; ee++)
+    for (int ia = 0; ia < 4; ia++) {
+      daybake_trace_options o = scene_options(DAYBAKE_METHOD_SWEEPFAST, (daybake_edge)ee);
+      o.threads = 1;
+      trace_sweepfast_set_handover_line(-1);
+      CHECK(scene_trace(&hm, &o, azs[ia], 6, one) == DAYBAKE_OK);
+      for (int th = 2; th <= 4; th++)
+        for (int il = 0; il < 4; il++) {
+          o.threads = th;
+          trace_sweepfast_set_handover_line(lines[il]);
+          CHECK(scene_trace(&hm, &o, azs[ia], 6, many) == DAYBAKE_OK);
+          CHECK_MSG(memcmp(one, many, n * sizeof(float)) == 0, "hand-over at line %ld, %d threads, az %g, edge %d: bytes differ",
+                    lines[il], th, azs[ia], ee);
+        }
+    }
+  trace_sweepfast_set_handover_line(-1);
+  free(one);
+  free(many);
+  daybake_heightmap_free(&hm);
+}
+
 int main(void) {
+  check_handover();
   check_vector_widths();
   scene_check_method_on_dems(DAYBAKE_METHOD_SWEEPFAST, 0.3, 0.012);
   /* Working memory: a transposed copy of the heights (4 B per sample) plus a few lines. */
