@@ -51,21 +51,22 @@ void bench_report_ratios(bench_report *rep) {
 }
 
 void bench_report_print(const bench_report *rep, FILE *f) {
-  fprintf(f, "%-20s %-11s %6s %5s %11s %8s %8s %10s %9s %9s %10s %10s\n", "method", "map", "az", "el",
-          "ms/frame", "x ref", "x seed", "differ %", "light MAE", "soft MAE", "work MiB", "RSS MiB");
+  fprintf(f, "%-20s %-11s %6s %5s %11s %8s %8s %10s %9s %9s %10s %10s %8s\n", "method", "map", "az", "el",
+          "ms/frame", "x ref", "x seed", "differ %", "light MAE", "soft MAE", "work MiB", "RSS MiB", "x floor");
   char size[32];
   snprintf(size, sizeof size, "%dx%d", rep->width, rep->height);
   for (int i = 0; i < rep->n; i++) {
     const bench_result *r = &rep->r[i];
-    char az[16], el[16], xr[16], xs[16], soft[16];
+    char az[16], el[16], xr[16], xs[16], soft[16], xf[16];
+    if (rep->floor_seconds > 0) snprintf(xf, sizeof xf, "%.1f", r->seconds / rep->floor_seconds); else snprintf(xf, sizeof xf, "-");
     if (r->day) { snprintf(az, sizeof az, "day"); snprintf(el, sizeof el, "-"); }
     else { snprintf(az, sizeof az, "%.1f", r->az); snprintf(el, sizeof el, "%.0f", r->el); }
     if (r->ratio_ref > 0) snprintf(xr, sizeof xr, "%.3f", r->ratio_ref); else snprintf(xr, sizeof xr, "-");
     if (r->ratio_seed > 0) snprintf(xs, sizeof xs, "%.3f", r->ratio_seed); else snprintf(xs, sizeof xs, "-");
     if (r->soft) snprintf(soft, sizeof soft, "%.5f", r->vis_mae); else snprintf(soft, sizeof soft, "-");
-    fprintf(f, "%-20s %-11s %6s %5s %11.2f %8s %8s %10.4f %9.5f %9s %10.1f %10.1f\n", r->method, size, az, el,
+    fprintf(f, "%-20s %-11s %6s %5s %11.2f %8s %8s %10.4f %9.5f %9s %10.1f %10.1f %8s\n", r->method, size, az, el,
             r->seconds * 1e3, xr, xs, r->disagree_pct, r->light_mae, soft, r->work_bytes / 1048576.0,
-            r->peak_rss / 1048576.0);
+            r->peak_rss / 1048576.0, xf);
     if (r->day)
       fprintf(f, "%-20s   whole day %.2f s (prepare %.2f s)\n", "", r->day_total, r->day_prepare);
   }
@@ -79,6 +80,7 @@ daybake_status bench_report_json(const bench_report *rep, const char *path, dayb
                 rep->width, rep->height, rep->dx, rep->dy, rep->threads);
   db_buf_printf(&b, "  \"reference_rows\": {\"subset\": %s, \"rows\": %d, \"step\": %d},\n",
                 rep->ref_subset ? "true" : "false", rep->ref_rows, rep->ref_step);
+  if (rep->floor_seconds > 0) db_buf_printf(&b, "  \"memory_floor_s\": %.6g,\n", rep->floor_seconds);
   db_buf_puts(&b, "  \"results\": [\n");
   for (int i = 0; i < rep->n; i++) {
     const bench_result *r = &rep->r[i];
@@ -90,6 +92,7 @@ daybake_status bench_report_json(const bench_report *rep, const char *path, dayb
     if (r->ratio_ref > 0) db_buf_printf(&b, ", \"ratio_reference\": %.6g", r->ratio_ref);
     else db_buf_puts(&b, ", \"ratio_reference\": null");
     if (r->ratio_seed > 0) db_buf_printf(&b, ", \"ratio_seed\": %.6g", r->ratio_seed);
+    if (rep->floor_seconds > 0) db_buf_printf(&b, ", \"ratio_memory_floor\": %.6g", r->seconds / rep->floor_seconds);
     else db_buf_puts(&b, ", \"ratio_seed\": null");
     db_buf_printf(&b, ", \"disagree_pct\": %.6g, \"lightmap_mae\": %.6g", r->disagree_pct, r->light_mae);
     if (r->soft) db_buf_printf(&b, ", \"soft_visibility_mae\": %.6g", r->vis_mae);

@@ -23,6 +23,7 @@ typedef struct bench_report {
   int width, height, threads;
   double dx, dy;
   int ref_subset, ref_rows, ref_step;
+  double floor_seconds; /* the memory floor: one pass reading the heights and writing a frame; 0 = not measured */
   bench_result *r;
   int n, cap;
 } bench_report;

@@ -30,7 +30,7 @@ static void bench_usage(FILE *f) {
         "                      [--height-offset O] | --size N [--relief M]] [--methods LIST]\n"
         "                      [--elevations LIST] [--azimuths LIST] [--repeat N] [--soft] [--day]\n"
         "                      [--horizon-tolerances LIST] [--json FILE] [--plot FILE.svg|.png] [--threads N]\n"
-        "                      [--ref-rows N] [--load N]\n"
+        "                      [--ref-rows N] [--load N] [--resample N]\n"
         "       daybake bench --models [...]   (effect of each optional model, see --models --help)\n"
         "Times each tracer method per frame (median of --repeat runs) and compares it with the exact\n"
         "reference measured in the same run: % of sun-facing samples (N.L > 0.05) whose shadow differs,\n"
@@ -50,6 +50,8 @@ static void bench_usage(FILE *f) {
         "  --ref-rows N     rows the reference runs on for maps over 1024^2 (default 128; 0 = all)\n"
         "  --threads N      OpenMP threads (default: all)\n"
         "  --load N         N busy threads competing for the CPUs while it measures (default 0)\n"
+        "  --resample N     with --heightmap: resample it to N x N (Catmull-Rom, corner-aligned;\n"
+        "                   cell sizes scaled to keep the extent)\n"
         "  --json FILE      every row as JSON\n"
         "  --plot FILE      error against time per frame (log-log), .svg or .png (860x560)\n", f);
 }
@@ -102,6 +104,86 @@ static double bench_peak_rss_bytes(void) {
   struct rusage ru;
   if (getrusage(RUSAGE_SELF, &ru) != 0) return 0;
   return (double)ru.ru_maxrss * 1024.0;
+}
+
+/* --resample N: a loaded DEM resampled to N x N samples with Catmull-Rom weights (separable, the
+ * 4 x 4 samples around each point, edges clamped; a hole among them makes a hole), corner-aligned
+ * so that the first and last samples stay where they were and the extent is unchanged: the cell
+ * sizes become dx (W - 1) / (N - 1) and dy (H - 1) / (N - 1). Done here rather than through
+ * OpenImageIO's resize because the bench needs exactly that alignment and the cell size that
+ * follows from it, on the heights in metres after the loader's conversion. The lowest height is
+ * moved back to 0 (the overshoot of the cubic below the old lowest goes into base). */
+static void bench_catmull_rom(double w, double c[4]) {
+  c[0] = (-w * w * w + 2 * w * w - w) / 2;
+  c[1] = (3 * w * w * w - 5 * w * w + 2) / 2;
+  c[2] = (-3 * w * w * w + 4 * w * w + w) / 2;
+  c[3] = (w * w * w - w * w) / 2;
+}
+
+static int bench_resample(daybake_heightmap *hm, int N) {
+  const int W = hm->width, H = hm->height;
+  if (W < 2 || H < 2) return -1;
+  float *tmp = malloc((size_t)N * (size_t)H * sizeof(float)), *out = malloc((size_t)N * (size_t)N * sizeof(float));
+  if (!tmp || !out) { free(tmp); free(out); return -1; }
+  /* along x, every source row; then along y */
+  for (int pass = 0; pass < 2; pass++) {
+    const int n_src = pass ? H : W, lines = pass ? N : H;
+    const float *src = pass ? tmp : hm->h;
+    float *dst = pass ? out : tmp;
+#pragma omp parallel for schedule(static)
+    for (int o = 0; o < N; o++) {
+      const double x = (double)o * (double)(n_src - 1) / (double)(N - 1);
+      int i0 = (int)floor(x);
+      if (i0 > n_src - 2) i0 = n_src - 2;
+      double c[4];
+      bench_catmull_rom(x - i0, c);
+      int idx[4];
+      for (int q = 0; q < 4; q++) { int i = i0 - 1 + q; idx[q] = i < 0 ? 0 : (i >= n_src ? n_src - 1 : i); }
+      for (int l = 0; l < lines; l++) {
+        double v = 0;
+        for (int q = 0; q < 4; q++)
+          v += c[q] * (double)(pass ? src[(size_t)idx[q] * (size_t)N + (size_t)l] : src[(size_t)l * (size_t)W + (size_t)idx[q]]);
+        if (pass) dst[(size_t)o * (size_t)N + (size_t)l] = (float)v;
+        else dst[(size_t)l * (size_t)N + (size_t)o] = (float)v;
+      }
+    }
+  }
+  free(tmp);
+  float lo = INFINITY, hi = -INFINITY;
+  size_t holes = 0;
+  for (size_t k = 0; k < (size_t)N * (size_t)N; k++) {
+    if (isnan(out[k])) { holes++; continue; }
+    if (out[k] < lo) lo = out[k];
+    if (out[k] > hi) hi = out[k];
+  }
+  if (lo > hi) lo = hi = 0;
+  for (size_t k = 0; k < (size_t)N * (size_t)N; k++) out[k] -= lo;
+  free(hm->h);
+  hm->h = out;
+  hm->base += lo;
+  hm->hmin = 0;
+  hm->hmax = hi - lo;
+  hm->holes = holes;
+  hm->dx *= (double)(W - 1) / (double)(N - 1);
+  hm->dy *= (double)(H - 1) / (double)(N - 1);
+  hm->width = hm->height = N;
+  return 0;
+}
+
+/* The memory floor of a frame: one pass that reads every height and writes one float per sample
+ * (a threshold, so that neither is optimised away), with the bench's threads; median of repeat. */
+static double bench_memory_floor(const daybake_heightmap *hm, float *out, int repeat) {
+  const long n = (long)hm->width * (long)hm->height;
+  const float cut = 0.5f * (hm->hmin + hm->hmax);
+  double t[64];
+  int nr = repeat < 64 ? repeat : 64;
+  for (int r = 0; r < nr; r++) {
+    double t0 = omp_get_wtime();
+#pragma omp parallel for schedule(static)
+    for (long k = 0; k < n; k++) out[k] = hm->h[k] > cut ? 1.0f : 0.0f;
+    t[r] = omp_get_wtime() - t0;
+  }
+  return bench_median(t, nr);
 }
 
 /* The rows the comparison (and a subset reference) covers. */
@@ -169,7 +251,7 @@ static void bench_compare(const daybake_heightmap *hm, const bench_rows *br, con
 int cmd_bench(int argc, char **argv) {
   const char *hm_path = NULL, *json_path = NULL, *plot_path = NULL;
   double cell = 0, cell_y = 0, hscale = 0, hoffset = 0, relief = 2000;
-  int size = 0, repeat = 3, threads = 0, load = 0, soft = 0, day = 0, ref_rows = BENCH_REF_ROWS;
+  int size = 0, repeat = 3, threads = 0, load = 0, resample = 0, soft = 0, day = 0, ref_rows = BENCH_REF_ROWS;
   double els[64] = {2, 5, 10, 20, 45, 70}, azs[64] = {90, 135, 213.7, 290}, tols[64];
   int nel = 6, naz = 4, ntol = 0;
   daybake_method methods[16];
@@ -196,6 +278,7 @@ int cmd_bench(int argc, char **argv) {
     else if (strcmp(a, "--repeat") == 0) { NEED_VALUE(); if (cli_parse_int(v, &repeat) || repeat < 1 || repeat > 1000) { cli_error("bench: --repeat '%s' is not in [1, 1000]", v); return 2; } }
     else if (strcmp(a, "--threads") == 0) { NEED_VALUE(); if (cli_parse_int(v, &threads) || threads < 1 || threads > 1024) { cli_error("bench: --threads '%s' is not in [1, 1024]", v); return 2; } }
     else if (strcmp(a, "--load") == 0) { NEED_VALUE(); if (cli_parse_int(v, &load) || load < 0 || load > BENCH_LOAD_MAX) { cli_error("bench: --load '%s' is not in [0, %d]", v, BENCH_LOAD_MAX); return 2; } }
+    else if (strcmp(a, "--resample") == 0) { NEED_VALUE(); if (cli_parse_int(v, &resample) || resample < 2 || resample > 16384) { cli_error("bench: --resample '%s' is not in [2, 16384]", v); return 2; } }
     else if (strcmp(a, "--ref-rows") == 0) { NEED_VALUE(); if (cli_parse_int(v, &ref_rows) || ref_rows < 0) { cli_error("bench: --ref-rows '%s' is not a count", v); return 2; } }
     else if (strcmp(a, "--horizon-tolerances") == 0) { NEED_VALUE(); if ((ntol = bench_parse_list(v, tols, 64)) <= 0) { cli_error("bench: --horizon-tolerances '%s' is not a list of numbers", v); return 2; } }
     else if (strcmp(a, "--json") == 0) { NEED_VALUE(); json_path = v; }
@@ -211,6 +294,7 @@ int cmd_bench(int argc, char **argv) {
     if (!(tols[k] >= 0 && tols[k] <= 45)) { cli_error("bench: horizon tolerance %g deg is outside [0, 45]", tols[k]); return 2; }
   if (ntol && !day) { cli_error("bench: --horizon-tolerances needs --day (it sets the day's precompute)"); return 2; }
   if (hm_path && size) { cli_error("bench: give --heightmap or --size, not both"); return 2; }
+  if (resample && !hm_path) { cli_error("bench: --resample needs --heightmap"); return 2; }
   if (hm_path && !(cell > 0)) { cli_error("bench: --heightmap %s needs --cell-size (metres)", hm_path); return 2; }
   if (threads) omp_set_num_threads(threads);
 
@@ -228,7 +312,14 @@ int cmd_bench(int argc, char **argv) {
     to.height_offset = hoffset;
     if (daybake_heightmap_load(hm_path, &to, &hm, &err) != DAYBAKE_OK) { cli_error("bench: %s", err.message); return 2; }
     const char *base = strrchr(hm_path, '/');
-    snprintf(map_name, sizeof map_name, "%s", base ? base + 1 : hm_path);
+    const int w0 = hm.width, h0 = hm.height;
+    if (resample && bench_resample(&hm, resample) != 0) {
+      cli_error("bench: cannot resample %s (%d x %d) to %d x %d (too small, or out of memory)", hm_path, w0, h0, resample, resample);
+      daybake_heightmap_free(&hm);
+      return 1;
+    }
+    if (resample) snprintf(map_name, sizeof map_name, "%s %dx%d resampled", base ? base + 1 : hm_path, w0, h0);
+    else snprintf(map_name, sizeof map_name, "%s", base ? base + 1 : hm_path);
   } else {
     if (!size) size = 512;
     to.cell_size = cell > 0 ? cell : 30.0;
@@ -260,6 +351,9 @@ int cmd_bench(int argc, char **argv) {
     printf("reference on %d of %d rows (every %d-th row from %d); its time is scaled by %.2f to the whole map; errors are measured on those rows for every method\n",
            br.count, H, br.step, br.step / 2, (double)H / br.count);
   int status = 0;
+  rep.floor_seconds = bench_memory_floor(&hm, vis, repeat > 5 ? repeat : 5);
+  printf("memory floor: %.2f ms per frame (one pass reading the heights and writing one float per sample)\n",
+         rep.floor_seconds * 1e3);
   if (load) {
     if (bench_load_start(load) != 0) { cli_error("bench: could not start %d load threads", load); status = 1; goto done; }
     printf("load: %d busy threads compete for the CPUs while every row is measured\n", load);
