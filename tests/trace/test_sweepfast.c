@@ -10,16 +10,22 @@
 #include "trace_scenes.h"
 #include "trace/trace_internal.h"
 
-/* Every kernel width the CPU has gives the SSE2 kernel's bytes: generated relief at low and high,
- * on- and off-axis suns (walks included), under each edge mode. */
-static void check_vector_widths(void) {
+/* Generated terrain of w x h samples, 30 m cells, `relief` metres. */
+static daybake_heightmap generated(int w, int h, int seed, double relief) {
   daybake_terrain_options to;
   daybake_terrain_options_default(&to);
   to.cell_size = 30.0;
-  to.height_scale = 2000.0;
+  to.height_scale = relief;
   daybake_heightmap hm;
   daybake_error err;
-  CHECK_OK(daybake_heightmap_generate(301, 257, 7, &to, &hm, &err), &err);
+  CHECK_OK(daybake_heightmap_generate(w, h, seed, &to, &hm, &err), &err);
+  return hm;
+}
+
+/* Every kernel width the CPU has gives the SSE2 kernel's bytes: generated relief at low and high,
+ * on- and off-axis suns (walks included), under each edge mode. */
+static void check_vector_widths(void) {
+  daybake_heightmap hm = generated(301, 257, 7, 2000.0);
   const size_t n = (size_t)hm.width * (size_t)hm.height;
   float *base = malloc(n * sizeof(float)), *wide = malloc(n * sizeof(float));
   const double azs[] = {90, 135, 213.7, 290, 17}, els[] = {2, 10, 45};
@@ -54,13 +60,7 @@ static void check_vector_widths(void) {
  * first column block, and later lines, with 2-4 threads, on x-major and y-major frames and every
  * edge mode: the bytes of one thread. */
 static void check_handover(void) {
-  daybake_terrain_options to;
-  daybake_terrain_options_default(&to);
-  to.cell_size = 30;
-  to.height_scale = 1500;
-  daybake_heightmap hm;
-  daybake_error err;
-  CHECK_OK(daybake_heightmap_generate(1030, 800, 3, &to, &hm, &err), &err);
+  daybake_heightmap hm = generated(1030, 800, 3, 1500.0);
   const size_t n = (size_t)hm.width * (size_t)hm.height;
   float *one = malloc(n * sizeof(float)), *many = malloc(n * sizeof(float));
   const double azs[] = {90, 290, 200.5, 17};
