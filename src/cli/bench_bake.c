@@ -14,10 +14,10 @@
 #include <unistd.h>
 
 #include "cli/bench_bake.h"
+#include "cli/bench_load.h"
 #include "cli/commands.h"
 #include "daybake/scene.h"
 
-#define BENCH_MAX_LOAD 64
 #define BENCH_MAX_SETS 64
 
 static void bench_bake_usage(FILE *f) {
@@ -32,34 +32,6 @@ static void bench_bake_usage(FILE *f) {
         "  --frames A:B  bake only frames A..B of the day\n"
         "  --alone       also bake with no outputs and with each output alone: the whole bake\n"
         "                against its slowest stage plus the fixed cost\n", f);
-}
-
-/* ---- competing load: busy threads, always stopped before returning ---- */
-
-typedef struct busy_load {
-  pthread_t t[BENCH_MAX_LOAD];
-  int n;
-  atomic_int stop;
-} busy_load;
-
-static void *busy_main(void *arg) {
-  busy_load *l = arg;
-  volatile unsigned long x = 0;
-  while (!atomic_load_explicit(&l->stop, memory_order_relaxed)) x = x * 6364136223846793005UL + 1;
-  return NULL;
-}
-
-static int load_start(busy_load *l, int n) {
-  atomic_store(&l->stop, 0);
-  for (l->n = 0; l->n < n; l->n++)
-    if (pthread_create(&l->t[l->n], NULL, busy_main, l) != 0) return -1;
-  return 0;
-}
-
-static void load_stop(busy_load *l) {
-  atomic_store(&l->stop, 1);
-  for (int i = 0; i < l->n; i++) pthread_join(l->t[i], NULL);
-  l->n = 0;
 }
 
 /* ---- temporary output folder ---- */
@@ -138,8 +110,8 @@ int bench_bake(int argc, char **argv) {
           return 2;
         }
       } else if (!strcmp(a, "--load")) {
-        if (cli_parse_int(v, &load) != 0 || load < 0 || load > BENCH_MAX_LOAD) {
-          cli_error("bench --bake: --load: '%s' is not a number of busy threads (0..%d)", v, BENCH_MAX_LOAD);
+        if (cli_parse_int(v, &load) != 0 || load < 0 || load > BENCH_LOAD_MAX) {
+          cli_error("bench --bake: --load: '%s' is not a number of busy threads (0..%d)", v, BENCH_LOAD_MAX);
           return 2;
         }
       } else {
@@ -180,16 +152,14 @@ int bench_bake(int argc, char **argv) {
   opt.first_frame = first;
   opt.last_frame = last;
 
-  busy_load bl;
-  memset(&bl, 0, sizeof bl);
   int rc = 0;
-  if (load_start(&bl, load) != 0) { load_stop(&bl); cli_error("bench --bake: cannot start %d busy threads", load); rc = 1; goto done; }
+  if (bench_load_start(load) != 0) { cli_error("bench --bake: cannot start %d busy threads", load); rc = 1; goto done; }
 
   printf("daybake bench --bake: %s, competing load %d busy thread(s)\n", preset ? preset : "(built-in scene)", load);
   bench_run full;
   run_bake(sc, &opt, out, &full);
   long rss = peak_rss_kb();
-  if (full.status != DAYBAKE_OK) { load_stop(&bl); cli_error("bench --bake: %s", full.message); rc = 1; goto done; }
+  if (full.status != DAYBAKE_OK) { bench_load_stop(); cli_error("bench --bake: %s", full.message); rc = 1; goto done; }
   printf("whole bake, every output:\n");
   print_stats(&full, rss);
 
@@ -199,7 +169,7 @@ int bench_bake(int argc, char **argv) {
     one->output.images[0] = one->output.video[0] = one->output.texture_array[0] = 0;
     bench_run r;
     run_bake(one, &opt, out, &r);
-    if (r.status != DAYBAKE_OK) { load_stop(&bl); cli_error("bench --bake: no outputs: %s", r.message); rc = 1; goto done; }
+    if (r.status != DAYBAKE_OK) { bench_load_stop(); cli_error("bench --bake: no outputs: %s", r.message); rc = 1; goto done; }
     double slowest = r.res.stats.pipeline_s;
     char slowest_name[64] = "trace + compose";
     printf("alone (same run):\n");
@@ -214,7 +184,7 @@ int bench_bake(int argc, char **argv) {
       if (k == 1 && !sc->output.video[0]) continue;
       if (k == 2 && !sc->output.texture_array[0]) continue;
       run_bake(one, &opt, out, &r);
-      if (r.status != DAYBAKE_OK) { load_stop(&bl); cli_error("bench --bake: %s alone: %s", kinds[k], r.message); rc = 1; goto done; }
+      if (r.status != DAYBAKE_OK) { bench_load_stop(); cli_error("bench --bake: %s alone: %s", kinds[k], r.message); rc = 1; goto done; }
       for (int j = 0; j < r.res.stats.outputs; j++) {
         char label[64];
         snprintf(label, sizeof label, "output %s", r.res.stats.output[j].name);
@@ -230,7 +200,7 @@ int bench_bake(int argc, char **argv) {
            " target <= 1.25x\n", full.res.stats.wall_s, slowest > 0 ? (full.res.stats.wall_s - fixed) / slowest : 0.0,
            slowest_name, slowest, fixed);
   }
-  load_stop(&bl);
+  bench_load_stop();
 
 done:
   remove_tree(dir);

@@ -10,16 +10,22 @@
 #include "trace_scenes.h"
 #include "trace/trace_internal.h"
 
-/* Every kernel width the CPU has gives the SSE2 kernel's bytes: generated relief at low and high,
- * on- and off-axis suns (walks included), under each edge mode. */
-static void check_vector_widths(void) {
+/* Generated terrain of w x h samples, 30 m cells, `relief` metres. */
+static daybake_heightmap generated(int w, int h, int seed, double relief) {
   daybake_terrain_options to;
   daybake_terrain_options_default(&to);
   to.cell_size = 30.0;
-  to.height_scale = 2000.0;
+  to.height_scale = relief;
   daybake_heightmap hm;
   daybake_error err;
-  CHECK_OK(daybake_heightmap_generate(301, 257, 7, &to, &hm, &err), &err);
+  CHECK_OK(daybake_heightmap_generate(w, h, seed, &to, &hm, &err), &err);
+  return hm;
+}
+
+/* Every kernel width the CPU has gives the SSE2 kernel's bytes: generated relief at low and high,
+ * on- and off-axis suns (walks included), under each edge mode. */
+static void check_vector_widths(void) {
+  daybake_heightmap hm = generated(301, 257, 7, 2000.0);
   const size_t n = (size_t)hm.width * (size_t)hm.height;
   float *base = malloc(n * sizeof(float)), *wide = malloc(n * sizeof(float));
   const double azs[] = {90, 135, 213.7, 290, 17}, els[] = {2, 10, 45};
@@ -50,7 +56,38 @@ static void check_vector_widths(void) {
   daybake_heightmap_free(&hm);
 }
 
+/* The hand-over to one thread (other work on the machine) from the first line, a line inside the
+ * first column block, and later lines, with 2-4 threads, on x-major and y-major frames and every
+ * edge mode: the bytes of one thread. */
+static void check_handover(void) {
+  daybake_heightmap hm = generated(1030, 800, 3, 1500.0);
+  const size_t n = (size_t)hm.width * (size_t)hm.height;
+  float *one = malloc(n * sizeof(float)), *many = malloc(n * sizeof(float));
+  const double azs[] = {90, 290, 200.5, 17};
+  const long lines[] = {0, 1, 7, 300};
+  for (int ee = 0; ee < 3; ee++)
+    for (int ia = 0; ia < 4; ia++) {
+      daybake_trace_options o = scene_options(DAYBAKE_METHOD_SWEEPFAST, (daybake_edge)ee);
+      o.threads = 1;
+      trace_sweepfast_set_handover_line(-1);
+      CHECK(scene_trace(&hm, &o, azs[ia], 6, one) == DAYBAKE_OK);
+      for (int th = 2; th <= 4; th++)
+        for (int il = 0; il < 4; il++) {
+          o.threads = th;
+          trace_sweepfast_set_handover_line(lines[il]);
+          CHECK(scene_trace(&hm, &o, azs[ia], 6, many) == DAYBAKE_OK);
+          CHECK_MSG(memcmp(one, many, n * sizeof(float)) == 0, "hand-over at line %ld, %d threads, az %g, edge %d: bytes differ",
+                    lines[il], th, azs[ia], ee);
+        }
+    }
+  trace_sweepfast_set_handover_line(-1);
+  free(one);
+  free(many);
+  daybake_heightmap_free(&hm);
+}
+
 int main(void) {
+  check_handover();
   check_vector_widths();
   scene_check_method_on_dems(DAYBAKE_METHOD_SWEEPFAST, 0.3, 0.012);
   /* Working memory: a transposed copy of the heights (4 B per sample) plus a few lines. */
