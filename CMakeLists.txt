@@ -24,6 +24,9 @@ option(DAYBAKE_FUZZ "Build the libFuzzer targets of tests/fuzz, everything under
 # No -ffast-math anywhere: the precision policy (README, "Limits and edge cases") relies on IEEE
 # semantics for NaN holes, infinities and the exact reference tracer.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# A function used without its declaration (a missing feature-test macro) returns int: a pointer
+# through it is cut to 32 bits. Never a warning only.
+add_compile_options($<$<COMPILE_LANGUAGE:C>:-Werror=implicit-function-declaration> $<$<COMPILE_LANGUAGE:C>:-Werror=int-conversion>)
 if(DAYBAKE_WERROR)
   add_compile_options(-Werror)
 endif()

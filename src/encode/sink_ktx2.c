@@ -7,6 +7,7 @@
  * scratch file beside PATH as they come, so memory stays at a few float copies of one frame
  * whatever the number of layers; finish() assembles a temp file from them (db_temp_open) and
  * renames it into place. */
+#define _POSIX_C_SOURCE 200809L /* fdopen */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
