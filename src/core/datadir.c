@@ -20,14 +20,29 @@ static int readable_file(const char *path) {
   return stat(path, &st) == 0 && S_ISREG(st.st_mode) && access(path, R_OK) == 0;
 }
 
-/* The folder of the loaded module holding this function ("" when dladdr cannot say). */
+/* The folder of the loaded module holding this function ("" when it cannot be told). glibc names
+ * the main program by its argv[0] and a library by the path the loader found it at, either of which
+ * may be relative: resolved against the working folder (still the one it was started in, for the
+ * usual `./build/daybake`), else, for a program started through PATH, /proc/self/exe. */
 static void module_dir(char *out, size_t size) {
   Dl_info info;
   out[0] = '\0';
-  if (!dladdr((void *)&module_dir, &info) || !info.dli_fname || info.dli_fname[0] != '/') return;
-  snprintf(out, size, "%s", info.dli_fname);
+  if (!dladdr((void *)&module_dir, &info) || !info.dli_fname || !info.dli_fname[0]) return;
+  if (info.dli_fname[0] == '/') {
+    snprintf(out, size, "%s", info.dli_fname);
+  } else {
+    char *resolved = realpath(info.dli_fname, NULL);
+    if (resolved) {
+      snprintf(out, size, "%s", resolved);
+      free(resolved);
+    } else {
+      ssize_t n = readlink("/proc/self/exe", out, size - 1);
+      out[n > 0 ? n : 0] = '\0';
+    }
+  }
   char *slash = strrchr(out, '/');
   if (slash) *slash = '\0';
+  else out[0] = '\0';
 }
 
 int db_data_path(const char *relative, char *out, size_t size) {

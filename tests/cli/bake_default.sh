@@ -48,4 +48,9 @@ msg=$("$DAYBAKE_BIN" verify "$m" 2>&1); rc=$?
 set -e
 [ "$rc" = 1 ] || fail "verify exit $rc after a flipped byte (expected 1): $msg"
 echo "$msg" | grep -q "$(basename "$f3")" || fail "verify did not name the corrupted frame: $msg"
-echo "ok: $n frames, video $nb frames, KTX2 $layers layers"
+# Started by a relative path, as the README's first command does (`./build/daybake bake`): the
+# shipped OCIO config is still found.
+rel_out=$(scratch bake_default_relative)
+(cd "$(dirname "$DAYBAKE_BIN")" && ./"$(basename "$DAYBAKE_BIN")" bake --set terrain.size=32 --set sun.step=240 \
+  --set output.video= --set output.texture_array= --quiet --out "$rel_out") || fail "a bake started as ./daybake failed"
+echo "ok: $n frames, video $nb frames, KTX2 $layers layers; a relative start finds the shipped data"

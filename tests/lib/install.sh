@@ -46,7 +46,8 @@ linked=$(ldd "$t/consumer/example")
 grep -q "bake: 2 frames written, 2 verified" "$t/static.log" || fail "find_package consumer"
 
 # 3. The moved prefix's program bakes (its data found beside it, not in the source tree).
-"$p/bin/daybake" bake --set terrain.size=64 --set sun.step=240 --set output.video= --out "$t/out_cli" >/dev/null
+# Started through PATH (glibc then names the program "daybake", found via /proc/self/exe).
+(cd "$t" && PATH="$p/bin:$PATH" daybake bake --set terrain.size=64 --set sun.step=240 --set output.video= --out "$t/out_cli" >/dev/null)
 "$p/bin/daybake" verify "$t/out_cli/manifest.json" >/dev/null
 echo "install: prefix moved, pkg-config (shared) and find_package (static) consumers ran"
 
