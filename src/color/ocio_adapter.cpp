@@ -3,8 +3,6 @@
  * here and turned into a daybake_status whose message names the config file and colour space. */
 #include <OpenColorIO/OpenColorIO.h>
 
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -29,11 +27,6 @@ struct daybake_color_processor {
 };
 
 namespace {
-
-bool file_readable(const char *path) {
-  struct stat st;
-  return path && stat(path, &st) == 0 && S_ISREG(st.st_mode) && access(path, R_OK) == 0;
-}
 
 /* Pixels per chunk when a grey buffer is widened to RGB for OCIO: small enough for the stack. */
 constexpr size_t kGreyChunk = 1024;
@@ -62,7 +55,7 @@ extern "C" daybake_status daybake_color_config_open(const char *path, daybake_co
     chosen = daybake_color_shipped_config();
     why = " (shipped config)";
   }
-  if (!file_readable(chosen.c_str()))
+  if (!db_file_readable(chosen.c_str()))
     return db_fail(err, DAYBAKE_E_IO, "OCIO config %s%s: file not found or not readable",
                    chosen.c_str(), why.c_str());
   try {

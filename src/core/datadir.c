@@ -15,9 +15,9 @@
 
 #include "core/internal.h"
 
-static int readable_file(const char *path) {
+int db_file_readable(const char *path) {
   struct stat st;
-  return stat(path, &st) == 0 && S_ISREG(st.st_mode) && access(path, R_OK) == 0;
+  return path && stat(path, &st) == 0 && S_ISREG(st.st_mode) && access(path, R_OK) == 0;
 }
 
 /* The folder of the loaded module holding this function ("" when it cannot be told). glibc names
@@ -49,7 +49,7 @@ int db_data_path(const char *relative, char *out, size_t size) {
   const char *env = getenv("DAYBAKE_DATA_DIR");
   if (env && *env) {
     snprintf(out, size, "%s/%s", env, relative);
-    return readable_file(out);
+    return db_file_readable(out);
   }
   char dir[4096];
   module_dir(dir, sizeof dir);
@@ -58,16 +58,16 @@ int db_data_path(const char *relative, char *out, size_t size) {
     static const char *const hops[] = {DAYBAKE_LIBDIR_TO_DATADIR, DAYBAKE_BINDIR_TO_DATADIR};
     for (size_t i = 0; i < sizeof hops / sizeof hops[0]; i++) {
       snprintf(out, size, "%s/%s/%s", dir, hops[i], relative);
-      if (readable_file(out)) return 1;
+      if (db_file_readable(out)) return 1;
     }
   }
   size_t build_len = strlen(DAYBAKE_BUILD_DIR);
   if (dir[0] && !strncmp(dir, DAYBAKE_BUILD_DIR, build_len) && (dir[build_len] == '/' || !dir[build_len])) {
     snprintf(out, size, "%s/%s", DAYBAKE_SOURCE_DIR, relative);
-    if (readable_file(out)) return 1;
+    if (db_file_readable(out)) return 1;
   }
   snprintf(out, size, "%s/%s", DAYBAKE_INSTALL_DATADIR, relative);
-  if (readable_file(out)) return 1;
+  if (db_file_readable(out)) return 1;
   if (dir[0]) snprintf(out, size, "%s/%s/%s", dir, DAYBAKE_LIBDIR_TO_DATADIR, relative);
   return 0;
 }

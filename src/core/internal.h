@@ -93,6 +93,8 @@ daybake_status db_mkdir_p(const char *path, daybake_error *err);
  * (datadir.c says which places, in order). Returns 1 when found; else 0 with out holding the
  * installed location, for the error message. */
 int db_data_path(const char *relative, char *out, size_t size);
+/* 1 when path names a regular file this process may read. */
+int db_file_readable(const char *path);
 
 /* Growable string buffer, used for JSON and CSV output. */
 typedef struct db_buf { char *data; size_t len, cap; int failed; } db_buf;
