@@ -4,7 +4,6 @@
  * a valid manifest that lists them ("complete": false). */
 #define _POSIX_C_SOURCE 200809L /* POSIX calls (strtok_r, clock_gettime, isatty) under -std=c11 */
 #include <errno.h>
-#include <pthread.h>
 #include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
@@ -26,6 +25,7 @@
 #include "scene/pipeline.h"
 #include "scene/lightmap.h"
 #include "scene/sun_hours.h"
+#include "trace/trace_internal.h"
 
 #define EARTH_RADIUS_M 6371008.8
 #define MAX_SINKS 8
@@ -437,37 +437,6 @@ static void abort_sinks(bake_state *st, daybake_error *err) {
   }
 }
 
-/* Runs fn on a thread of its own whose OpenMP default is `threads`, for a library call that takes
- * no thread count: OpenMP's nthreads setting belongs to each thread, so the caller's stays as it is. */
-typedef struct sky_view_job {
-  const daybake_heightmap *hm;
-  daybake_edge edge;
-  float *svf;
-  int threads;
-  daybake_status status;
-  daybake_error err;
-} sky_view_job;
-
-static void *sky_view_thread(void *arg) {
-  sky_view_job *j = arg;
-#ifdef _OPENMP
-  omp_set_num_threads(j->threads);
-#endif
-  j->status = daybake_sky_view(j->hm, j->edge, 0, j->svf, &j->err);
-  return NULL;
-}
-
-static daybake_status sky_view_threads(const daybake_heightmap *hm, daybake_edge edge, int threads, float *svf,
-                                       daybake_error *err) {
-  sky_view_job j = {.hm = hm, .edge = edge, .svf = svf, .threads = threads};
-  pthread_t t;
-  if (pthread_create(&t, NULL, sky_view_thread, &j) != 0)
-    return db_fail(err, DAYBAKE_E_NOMEM, "sky view: cannot start a thread");
-  pthread_join(t, NULL);
-  if (j.status != DAYBAKE_OK && err) *err = j.err;
-  return j.status;
-}
-
 /* "a/./b" and "a//b" name the same file as "a/b". */
 static void normal_name(char *dst, size_t size, const char *name) {
   size_t o = 0;
@@ -619,7 +588,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       s = db_fail_prefix(err, "sky-view factor for a %d x %d map: ", st.hm.width, st.hm.height);
       goto fail;
     }
-    if ((s = sky_view_threads(&st.hm, sc->terrain.edge, threads, st.svf, err)) != DAYBAKE_OK) goto fail;
+    if ((s = trace_sky_view_threads(&st.hm, sc->terrain.edge, 0, threads, st.svf, err)) != DAYBAKE_OK) goto fail;
   }
 
   if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st.color, err)) != DAYBAKE_OK) {

@@ -19,6 +19,13 @@
 
 daybake_status daybake_sky_view(const daybake_heightmap *hm, daybake_edge edge, int directions,
                                 float *svf, daybake_error *err) {
+  return trace_sky_view_threads(hm, edge, directions, 0, svf, err);
+}
+
+daybake_status trace_sky_view_threads(const daybake_heightmap *hm, daybake_edge edge, int directions, int threads,
+                                      float *svf, daybake_error *err) {
+  daybake_trace_options topt = {.threads = threads};
+  const int team = trace_threads(&topt);
   if (!hm || !hm->h || hm->width < 1 || hm->height < 1)
     return db_fail(err, DAYBAKE_E_INVALID, "sky view: empty heightmap");
   if (!(hm->dx > 0) || !(hm->dy > 0))
@@ -36,16 +43,16 @@ daybake_status daybake_sky_view(const daybake_heightmap *hm, daybake_edge edge, 
     /* Sector centres, offset by half a sector so that no direction runs exactly along a grid
      * axis on one side only (symmetric sampling of the circle). */
     double az = (d + 0.5) * 360.0 / directions;
-    daybake_status s = horizon_map(hm, edge, az, trace_threads(NULL), tan_map, err);
+    daybake_status s = horizon_map(hm, edge, az, team, tan_map, err);
     if (s != DAYBAKE_OK) { free(tan_map); free(acc); return s; }
     /* Summed in direction order per sample: the same bytes whatever the thread count. */
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(team)
     for (long k = 0; k < (long)npix; k++) {
       double tg = tan_map[k];
       if (tg > 0) acc[k] += tg * tg / (1.0 + tg * tg); /* sin^2 of the horizon angle */
     }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(team)
   for (long k = 0; k < (long)npix; k++) {
     double v = 1.0 - acc[k] / directions;
     svf[k] = isnan(hm->h[k]) ? 0.0f : (float)(v < 0 ? 0 : (v > 1 ? 1 : v));

@@ -20,6 +20,9 @@ void trace_sun_init(trace_sun *s, double azimuth_deg, double elevation_deg);
 /* The team size of a method's parallel regions for one call: opt->threads, or OpenMP's default
  * for the calling thread when 0. */
 int trace_threads(const daybake_trace_options *opt);
+/* daybake_sky_view on `threads` threads (0 = the calling thread's OpenMP default). */
+daybake_status trace_sky_view_threads(const daybake_heightmap *hm, daybake_edge edge, int directions, int threads,
+                                      float *svf, daybake_error *err);
 /* daybake_slope on `threads` threads (0 = the calling thread's OpenMP default): a bake that
  * composes several frames at once gives each its share. */
 daybake_status trace_slope_threads(const daybake_heightmap *hm, daybake_normal_alg alg, daybake_edge edge,
