@@ -59,6 +59,10 @@ pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# OpenEXR's C core reads EXR headers before OIIO opens them (src/core/exr_check.c).
+pkg_check_modules(EXR REQUIRED IMPORTED_TARGET OpenEXR)
+# libpng checks PNG files with an error handler of daybake's own (src/core/png_check.c).
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 # GDAL reads and writes georeferenced rasters (its CMake config package, GDAL::GDAL).
 find_package(GDAL CONFIG REQUIRED)
 
@@ -98,7 +102,7 @@ function(daybake_stage name)
   set(DAYBAKE_STAGES ${DAYBAKE_STAGES} ${name} PARENT_SCOPE)
 endfunction()
 
-daybake_stage(core)
+daybake_stage(core PACKAGES PkgConfig::EXR PkgConfig::PNG)
 daybake_stage(sun DEPS daybake_core)
 daybake_stage(terrain DEPS daybake_core PACKAGES PkgConfig::OIIO GDAL::GDAL OpenMP::OpenMP_CXX)
 daybake_stage(trace DEPS daybake_terrain daybake_core)
@@ -124,7 +128,7 @@ target_include_directories(daybake_scene_obj PRIVATE "${PROJECT_BINARY_DIR}/gene
 # libdaybake: the public C API (include/daybake/), shared (soname = major version, exports only
 # daybake_* through cmake/daybake.map) and static (PIC, for plugins and static programs).
 set(_daybake_objects "")
-set(_daybake_packages PkgConfig::OIIO PkgConfig::OCIO PkgConfig::FFMPEG PkgConfig::INIH PkgConfig::XXHASH GDAL::GDAL
+set(_daybake_packages PkgConfig::EXR PkgConfig::PNG PkgConfig::OIIO PkgConfig::OCIO PkgConfig::FFMPEG PkgConfig::INIH PkgConfig::XXHASH GDAL::GDAL
     OpenMP::OpenMP_C OpenMP::OpenMP_CXX Threads::Threads m)
 foreach(_stage ${DAYBAKE_STAGES})
   list(APPEND _daybake_objects $<TARGET_OBJECTS:daybake_${_stage}_obj>)

@@ -46,8 +46,19 @@ double db_wrap360(double deg);
 int db_parse_decimal(const char *s, double *out);
 
 /* DAYBAKE_E_FORMAT naming the chunk when a PNG file declares a chunk longer than the file
- * (libpng would allocate it first); DAYBAKE_OK for any other file (src/core/png_check.c). */
-daybake_status db_png_check_chunks(const char *path, daybake_error *err);
+ * (libpng would allocate it first), or with libpng's message when libpng cannot decode it;
+ * DAYBAKE_E_INVALID when it declares more than max_samples (0 = the default) width x height
+ * samples; DAYBAKE_OK for any other file (src/core/png_check.c). */
+daybake_status db_png_check(const char *path, long long max_samples, daybake_error *err);
+
+/* OpenEXR opens a file by allocating whole chunks (lines per chunk x width x channels) several
+ * times over; a chunk may hold at most this fraction of the image size limit. */
+#define DB_EXR_CHUNK_FRACTION 16
+/* DAYBAKE_E_INVALID naming the part when an EXR file (read through fd) declares more than
+ * max_samples (0 = the default) width x height samples in a part, or chunks of more than
+ * max_samples / DB_EXR_CHUNK_FRACTION samples; DAYBAKE_OK for any other file
+ * (src/core/exr_check.c). */
+daybake_status db_exr_check_header(const char *path, int fd, long long max_samples, daybake_error *err);
 
 /* A temp file beside final_path, "FINAL.xxxxxxxx.tmp" with a random part, created with
  * O_CREAT|O_EXCL|O_NOFOLLOW (mode 0666 less the umask): nothing planted under that name, a

@@ -2,17 +2,80 @@
  * through OIIO 2.4, which sets no chunk limit) allocates and clears each chunk's declared length
  * before reading it, so a 300-byte file whose tEXt chunk claims 2 GiB costs 2 GiB. Neither
  * library exposes that limit to daybake, so the chunk lengths (PNG spec, section 5.3: 4-byte
- * big-endian length, type, data, CRC) are checked against the file's size here. */
+ * big-endian length, type, data, CRC) are checked against the file's size here.
+ * Then the file is decoded once through libpng itself, row by row into one row, with an error
+ * handler of daybake's own: OIIO 2.4 creates its libpng reader without one, so libpng's default
+ * handler prints "libpng error: ..." to stderr for a corrupt file before OIIO reports it (and a
+ * truncated file reads as zeros without an error). Any libpng error is found here first and
+ * returned in daybake_error; the pass costs one more decode of each PNG read. */
 #define _POSIX_C_SOURCE 200809L /* fileno, fseeko under -std=c11 */
 #include <errno.h>
+#include <png.h>
+#include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "core/internal.h"
 
-daybake_status db_png_check_chunks(const char *path, daybake_error *err) {
+typedef struct png_msg { char text[256]; } png_msg;
+
+static void on_png_error(png_structp png, png_const_charp msg) {
+  png_msg *m = png_get_error_ptr(png);
+  snprintf(m->text, sizeof m->text, "%s", msg ? msg : "unknown libpng error");
+  png_longjmp(png, 1);
+}
+
+/* Warnings (an sRGB profile libpng knows to be wrong, say) do not stop OIIO's reader either. */
+static void on_png_warning(png_structp png, png_const_charp msg) {
+  (void)png;
+  (void)msg;
+}
+
+static daybake_status decode_pass(FILE *f, const char *path, long long max_samples, daybake_error *err) {
+  png_msg m = {{0}};
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &m, on_png_error, on_png_warning);
+  png_infop info = png ? png_create_info_struct(png) : NULL;
+  if (!info) {
+    png_destroy_read_struct(&png, NULL, NULL);
+    return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot allocate a PNG reader", path);
+  }
+  unsigned char *volatile row = NULL;
+  volatile int too_large = 0;
+  volatile png_uint_32 w = 0, h = 0;
+  if (setjmp(png_jmpbuf(png))) {
+    free(row);
+    png_destroy_read_struct(&png, &info, NULL);
+    if (too_large)
+      return db_fail(err, DAYBAKE_E_INVALID, "%s: declares %lu x %lu samples, more than the image size limit of %lld "
+                     "(raise it with --max-image-samples)", path, (unsigned long)w, (unsigned long)h, max_samples);
+    return db_fail(err, DAYBAKE_E_FORMAT, "%s: corrupt PNG: %s", path, m.text);
+  }
+  png_init_io(png, f);
+  png_set_user_limits(png, 0x7fffffffu, 0x7fffffffu);
+  png_read_info(png, info);
+  w = png_get_image_width(png, info);
+  h = png_get_image_height(png, info);
+  if ((double)w * (double)h > (double)max_samples) {
+    too_large = 1;
+    png_longjmp(png, 1);
+  }
+  int passes = png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  row = malloc(png_get_rowbytes(png, info) + 1);
+  if (!row) png_error(png, "out of memory for one row");
+  for (int pass = 0; pass < passes; pass++)
+    for (png_uint_32 y = 0; y < h; y++) png_read_row(png, row, NULL);
+  png_read_end(png, NULL);
+  free(row);
+  png_destroy_read_struct(&png, &info, NULL);
+  return DAYBAKE_OK;
+}
+
+daybake_status db_png_check(const char *path, long long max_samples, daybake_error *err) {
+  if (max_samples <= 0) max_samples = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   FILE *f = fopen(path, "rb");
   if (!f) return DAYBAKE_OK; /* the image reader reports why it cannot open it */
   struct stat st;
@@ -40,6 +103,7 @@ daybake_status db_png_check_chunks(const char *path, daybake_error *err) {
     pos += 12 + len;
     if (fseeko(f, (off_t)pos, SEEK_SET) != 0) break;
   }
+  if (s == DAYBAKE_OK && fseeko(f, 0, SEEK_SET) == 0) s = decode_pass(f, path, max_samples, err);
   fclose(f);
   return s;
 }

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "core/internal.h"
 #include "terrain/gdal_heightmap.h"
@@ -205,9 +206,16 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   terrain_image img;
   int band = opt && opt->band > 0 ? opt->band : 1;
   if (opt && opt->band < 0) return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d is not a band number (1, 2, ...)", opt->band);
-  if ((st = db_png_check_chunks(path, err)) != DAYBAKE_OK) return st;
-  st = terrain_gdal_should_read(path, band) ? terrain_gdal_read_band(path, band, opt ? opt->max_samples : 0, &img, err)
-                                            : terrain_image_read_first_channel(path, opt ? opt->max_samples : 0, &img, err);
+  if ((st = db_png_check(path, opt ? opt->max_samples : 0, err)) != DAYBAKE_OK) return st;
+  long long max_samples = opt ? opt->max_samples : 0;
+  int fd = -1;
+  if (db_open_regular(path, 0, 0, &fd, NULL, err) == DAYBAKE_OK) {
+    st = db_exr_check_header(path, fd, max_samples, err);
+    close(fd);
+    if (st != DAYBAKE_OK) return db_fail_prefix(err, "terrain: heightmap ");
+  } /* else the reader below reports why the file cannot be opened */
+  st = terrain_gdal_should_read(path, band) ? terrain_gdal_read_band(path, band, max_samples, &img, err)
+                                            : terrain_image_read_first_channel(path, max_samples, &img, err);
   if (st != DAYBAKE_OK) return st;
   char what[4200];
   snprintf(what, sizeof what, "heightmap '%s'", path);

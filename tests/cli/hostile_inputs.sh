@@ -30,6 +30,37 @@ for f in huge.png huge.tif; do
   run "$DAYBAKE_BIN" bake --set terrain.heightmap="$t/$f" --set terrain.cell_size=30 --out "$t/b_$f" --quiet
   [ "$rc" != 0 ] && grep -q "max-image-samples" "$t/err.txt" && [ ! -e "$t/b_$f" ] || fail "bake of $f: rc $rc, $(cat "$t/err.txt")"
 done
+# -- an EXR declaring 16777218 x 1 ZIP samples (found by tests/fuzz/fuzz_heightmap): OpenEXR would
+# allocate its 16-line chunk buffers (~8 GiB) while opening it; refused from the header first.
+exr="$(dirname "$0")/../fuzz/findings/heightmap_exr_declares_8gib.exr"
+run /usr/bin/time -f "%M" "$DAYBAKE_BIN" shade --heightmap "$exr" --cell-size 30 --azimuth 90 --elevation 20 --out "$t/s.png"
+[ "$rc" != 0 ] && grep -q "chunk limit.*max-image-samples" "$t/err.txt" || fail "8 GiB EXR: rc $rc, $(cat "$t/err.txt")"
+kb=$(tail -1 "$t/err.txt"); [ "$kb" -lt 400000 ] || fail "8 GiB EXR: $kb KiB used to refuse it"
+# the chunk limit follows --max-image-samples: a 64 x 64 ZIP EXR has 64 x 16-sample chunks
+oiiotool --pattern noise 64x64 1 -d float --compression zip -o "$t/small.exr" >/dev/null
+run "$DAYBAKE_BIN" bake --set terrain.heightmap="$t/small.exr" --set terrain.cell_size=30 --set sun.step=120 \
+  --set output.video= --max-image-samples 8192 --out "$t/e1" --quiet
+[ "$rc" != 0 ] && grep -q "chunks of 64 x 16 .*chunk limit of 512" "$t/err.txt" || fail "small EXR, low limit: rc $rc, $(cat "$t/err.txt")"
+run "$DAYBAKE_BIN" bake --set terrain.heightmap="$t/small.exr" --set terrain.cell_size=30 --set sun.step=120 \
+  --set output.video= --max-image-samples 16384 --out "$t/e2" --quiet
+[ "$rc" = 0 ] || fail "small EXR within the limit: rc $rc, $(cat "$t/err.txt")"
+# -- corrupt and truncated PNGs: refused through daybake's message only, libpng prints nothing
+py "$t/badzip.png" "$t/cut.png" <<'PY'
+import struct, sys, zlib
+def chunk(t, d): return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+z = bytearray(zlib.compress(b"".join(b"\x00" + bytes(16) for _ in range(16))))
+z[-1] ^= 0xff  # a wrong Adler-32 in a chunk whose CRC is right
+head = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 16, 16, 8, 0, 0, 0, 0))
+open(sys.argv[1], "wb").write(head + chunk(b"IDAT", bytes(z)) + chunk(b"IEND", b""))
+good = head + chunk(b"IDAT", zlib.compress(b"".join(b"\x00" + bytes([7] * 16) for _ in range(16)))) + chunk(b"IEND", b"")
+open(sys.argv[2], "wb").write(good[:60])
+PY
+for f in badzip.png cut.png; do
+  run "$DAYBAKE_BIN" shade --heightmap "$t/$f" --cell-size 30 --azimuth 90 --elevation 20 --out "$t/s.png"
+  [ "$rc" != 0 ] && grep -q "$f: corrupt PNG" "$t/err.txt" || fail "$f: rc $rc, $(cat "$t/err.txt")"
+  ! grep -q "libpng" "$t/err.txt" || fail "$f: libpng printed to stderr: $(cat "$t/err.txt")"
+  [ "$(grep -c . "$t/err.txt")" = 1 ] || fail "$f: more than the one error line: $(cat "$t/err.txt")"
+done
 # -- verify's path rules and the image limit
 "$DAYBAKE_BIN" bake --set terrain.size=32 --set sun.step=120 --set output.images=f_%02d.png --set output.video= --quiet --out "$t/v"
 echo secret > "$t/outside.png"; mkfifo "$t/v/fifo.png"; ln -s /dev/zero "$t/v/zero.png"; ln -s "$t/outside.png" "$t/v/link.png"
