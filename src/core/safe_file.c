@@ -6,6 +6,7 @@
  * the umask, which only umask(2) does, by changing it process-wide. open(2) with 0666 applies the
  * umask itself; the random part of the name comes from getrandom(2). */
 #define _GNU_SOURCE /* O_NOFOLLOW, O_CLOEXEC, getrandom under -std=c11 */
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -151,6 +152,76 @@ static int lock_range(int fd, short type, long long first, long long last, int c
   return fcntl(fd, cmd, fl);
 }
 
+/* Stale temp files: a bake killed (SIGKILL, power cut) leaves its NAME.xxxxxxxx.tmp files behind.
+ * The next bake removes them, but only when it is alone in the folder: every bake holds a read
+ * lock on SWEEP_BYTE (past any frame's slot) from its start; a bake that can take it for writing
+ * holds the only one, and with it held, no frame slot is held by anybody else either (a bake
+ * between its frame lock and SWEEP_BYTE waits, and makes no temp file before it passes), so each
+ * temp name it finds belongs to a process that is gone. Symlinks are not followed. */
+#define SWEEP_BYTE ((off_t)1 << 40)
+#define SWEEP_DEPTH 16
+
+static int lock_sweep(int fd, short type, int cmd) {
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = type;
+  fl.l_whence = SEEK_SET;
+  fl.l_start = SWEEP_BYTE;
+  fl.l_len = 1;
+  int r;
+  do r = fcntl(fd, cmd, &fl);
+  while (r != 0 && errno == EINTR);
+  return r;
+}
+
+static int others_hold_frames(int fd) {
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  fl.l_len = SWEEP_BYTE;
+  return fcntl(fd, F_OFD_GETLK, &fl) != 0 || fl.l_type != F_UNLCK;
+}
+
+/* NAME.xxxxxxxx.tmp, the random part as db_temp_open makes it */
+static int is_temp_name(const char *name) {
+  size_t n = strlen(name);
+  if (n < 14 || strcmp(name + n - 4, ".tmp") != 0 || name[n - 13] != '.') return 0;
+  for (size_t i = n - 12; i < n - 4; i++)
+    if (!((name[i] >= 'a' && name[i] <= 'z') || (name[i] >= '0' && name[i] <= '9'))) return 0;
+  return 1;
+}
+
+static void sweep_temps(int dirfd, int depth) {
+  DIR *d = fdopendir(dirfd);
+  if (!d) { close(dirfd); return; }
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+    struct stat st;
+    if (fstatat(dirfd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0) continue;
+    if (S_ISDIR(st.st_mode) && depth < SWEEP_DEPTH) {
+      int sub = openat(dirfd, e->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+      if (sub >= 0) sweep_temps(sub, depth + 1);
+    } else if (S_ISREG(st.st_mode) && is_temp_name(e->d_name)) {
+      unlinkat(dirfd, e->d_name, 0);
+    }
+  }
+  closedir(d);
+}
+
+static void sweep_if_alone(const char *dir, int fd) {
+  if (lock_sweep(fd, F_WRLCK, F_OFD_SETLK) == 0) {
+    if (!others_hold_frames(fd)) {
+      int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      if (dfd >= 0) sweep_temps(dfd, 0);
+    }
+    lock_sweep(fd, F_RDLCK, F_OFD_SETLK); /* downgraded in place: never unlocked in between */
+  } else {
+    lock_sweep(fd, F_RDLCK, F_OFD_SETLKW); /* waits only while another bake sweeps */
+  }
+}
+
 daybake_status db_folder_lock(const char *dir, int first, int last, int *fd_out, daybake_error *err) {
   *fd_out = -1;
   char path[4200];
@@ -189,6 +260,7 @@ daybake_status db_folder_lock(const char *dir, int first, int last, int *fd_out,
     if (pwrite(fd, pid, LOCK_SLOT, (off_t)first * LOCK_SLOT) != LOCK_SLOT) {
       /* the lock holds anyway; only the message a refused bake prints loses the id */
     }
+    sweep_if_alone(dir, fd);
     *fd_out = fd;
     return DAYBAKE_OK;
   }

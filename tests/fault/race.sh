@@ -1,5 +1,6 @@
 # Fault: bakes racing for one folder. Overlapping frames: one is refused with a message naming
-# the other's PID, the other's manifest verifies. Disjoint --frames ranges share the folder.
+# the other's PID, the other's manifest verifies. Disjoint --frames ranges share the folder, and
+# neither sweeps the other's live temp files.
 source "$(dirname "$0")/common.sh"
 t=$(scratch fault_race)
 o="$t/out"
@@ -22,4 +23,14 @@ rm -rf "$o"
 "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" --frames 31:60 || fail "a disjoint range was refused"
 wait $a || fail "the first range failed"
 for m in "$o"/manifest_*.json; do "$DAYBAKE_BIN" verify "$m" >/dev/null || fail "verify $m"; done
+# a disjoint bake never sweeps the temp files of one still running (stopped while its video temp
+# file is open): the stopped one completes and verifies
+rm -rf "$o"
+"$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" --frames 0:30 2>"$t/a.txt" & a=$!
+for _ in $(seq 200); do [ -n "$(find "$o" -name '*.tmp' 2>/dev/null)" ] && break; sleep 0.02; done
+kill -STOP $a 2>/dev/null || fail "the first range finished before the second started"
+[ -n "$(find "$o" -name '*.tmp')" ] || { kill -CONT $a; fail "no temp file to keep"; }
+set +e; "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" --frames 31:60 2>"$t/b.txt"; rb=$?; kill -CONT $a; wait $a; ra=$?; set -e
+[ "$rb" = 0 ] && [ "$ra" = 0 ] || fail "disjoint bakes beside a stopped one: $rb $ra $(cat "$t/a.txt" "$t/b.txt")"
+for m in "$o"/manifest_*.json; do "$DAYBAKE_BIN" verify "$m" >/dev/null || fail "verify $m after a sweep"; done
 echo "ok: 2 races, one refused naming the other each time; disjoint ranges share the folder"
