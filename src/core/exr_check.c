@@ -4,7 +4,11 @@
  * channel) while the file is being opened, before OIIO returns a spec daybake could check: a
  * 395-byte file declaring 16777218 x 1 ZIP samples asked for ~8 GiB. The header is read here
  * with OpenEXR's own C core (openexr.h), which reads attributes only, and the declared size of
- * one chunk and of each part are checked against the image size limit first. */
+ * one chunk and of each part are checked against the image size limit first. Before that, the
+ * attribute list (OpenEXR file layout: name, type name, 4-byte little-endian size, value) is
+ * walked here for sizes beyond the end of the file: the C++ library resizes a string attribute
+ * to its declared size (up to 2 GiB) before reading it, where the C core reads lazily and passes
+ * the file. */
 #define _POSIX_C_SOURCE 200809L /* pread */
 #include <openexr.h>
 
@@ -79,6 +83,44 @@ static daybake_status check_part(exr_context_t ctx, int p, const char *path, lon
   return DAYBAKE_OK;
 }
 
+/* A NUL-terminated name at pos, at most 255 characters; its length + 1, or 0 when there is none. */
+static int read_name(int fd, int64_t pos, char out[257]) {
+  ssize_t n = pread(fd, out, 256, (off_t)pos);
+  if (n <= 0) return 0;
+  out[n] = 0;
+  size_t len = strnlen(out, (size_t)n);
+  return len < (size_t)n ? (int)len + 1 : 0;
+}
+
+static daybake_status walk_attributes(int fd, int64_t size, const char *path, daybake_error *err) {
+  unsigned char v[4];
+  if (pread(fd, v, 4, 4) != 4) return db_fail(err, DAYBAKE_E_FORMAT, "'%s': OpenEXR file without a version", path);
+  const int multipart = (v[1] & 0x10) != 0;
+  int64_t pos = 8;
+  for (;;) {
+    char name[257], type[257];
+    for (;;) {
+      int nl = read_name(fd, pos, name);
+      if (!nl) return db_fail(err, DAYBAKE_E_FORMAT, "'%s': corrupt OpenEXR header at byte %lld (no attribute name)", path, (long long)pos);
+      pos += nl;
+      if (nl == 1) break; /* the header's end */
+      int tl = read_name(fd, pos, type);
+      unsigned char b[4];
+      if (!tl || pread(fd, b, 4, (off_t)(pos + tl)) != 4)
+        return db_fail(err, DAYBAKE_E_FORMAT, "'%s': corrupt OpenEXR header: attribute '%s' has no type or size", path, name);
+      pos += tl + 4;
+      int64_t sz = (int64_t)(int32_t)((uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24);
+      if (sz < 0 || sz > size - pos)
+        return db_fail(err, DAYBAKE_E_FORMAT, "'%s': corrupt OpenEXR header: attribute '%s' declares %lld bytes, the file "
+                       "has %lld left", path, name, (long long)sz, (long long)(size - pos));
+      pos += sz;
+    }
+    if (!multipart) return DAYBAKE_OK;
+    unsigned char next;
+    if (pread(fd, &next, 1, (off_t)pos) != 1 || next == 0) return DAYBAKE_OK; /* the list of headers ends */
+  }
+}
+
 daybake_status db_exr_check_header(const char *path, int fd, long long max_samples, daybake_error *err) {
   unsigned char magic[4];
   struct stat st;
@@ -86,6 +128,8 @@ daybake_status db_exr_check_header(const char *path, int fd, long long max_sampl
       memcmp(magic, "\x76\x2f\x31\x01", 4) != 0)
     return DAYBAKE_OK; /* not an EXR file (or unreadable: the image reader says why) */
   long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  daybake_status ws = walk_attributes(fd, (int64_t)st.st_size, path, err);
+  if (ws != DAYBAKE_OK) return ws;
   exr_src src = {.fd = fd, .size = (int64_t)st.st_size};
   exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
   init.user_data = &src;

@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -62,10 +63,28 @@ daybake_status read_first_channel(const char *path, long long max_samples, terra
   // by alpha on the way in.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
-  auto in = OIIO::ImageInput::open(path, &config);
+  // Only the reader the extension names: ImageInput::open would go on to try every other reader
+  // on a file its own reader refuses, and some of those (ICO, which embeds PNGs) run libpng with
+  // its default error handler, which prints to stderr (and were never a heightmap format).
+  // (create() given the file's name probes its content with every reader; given the format
+  // name, it makes that reader.)
+  const char *dot = std::strrchr(path, '.'), *slash = std::strrchr(path, '/');
+  std::string ext = dot && (!slash || dot > slash) ? std::string(dot + 1) : std::string();
+  for (char &c : ext) c = (char)std::tolower((unsigned char)c);
+  if (ext == "ico")
+    return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s': ICO files are not read as heightmaps (OpenImageIO "
+                   "decodes their PNGs with libpng's printing error handler)", path);
+  std::unique_ptr<OIIO::ImageInput> in;
+  if (!ext.empty() && ext.find('/') == std::string::npos) in = OIIO::ImageInput::create(ext, false, &config);
   if (!in)
+    return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s': no OpenImageIO reader for the extension '%s' %s",
+                   path, ext.c_str(), one_line(OIIO::geterror()).c_str());
+  OIIO::ImageSpec opened;
+  if (!in->open(path, opened, config)) {
+    std::string msg = one_line(in->geterror() + " " + OIIO::geterror());
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is not an image OpenImageIO can read: %s",
-                   path, one_line(OIIO::geterror()).c_str());
+                   path, msg.c_str());
+  }
   const OIIO::ImageSpec &spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' has no samples (%d x %d, %d channels)",

@@ -45,7 +45,7 @@ run "$DAYBAKE_BIN" bake --set terrain.heightmap="$t/small.exr" --set terrain.cel
   --set output.video= --max-image-samples 16384 --out "$t/e2" --quiet
 [ "$rc" = 0 ] || fail "small EXR within the limit: rc $rc, $(cat "$t/err.txt")"
 # -- corrupt and truncated PNGs: refused through daybake's message only, libpng prints nothing
-py "$t/badzip.png" "$t/cut.png" <<'PY'
+py "$t/badzip.png" "$t/cut.png" "$t/ico.png" <<'PY'
 import struct, sys, zlib
 def chunk(t, d): return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
 z = bytearray(zlib.compress(b"".join(b"\x00" + bytes(16) for _ in range(16))))
@@ -54,10 +54,13 @@ head = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 16, 16, 8, 
 open(sys.argv[1], "wb").write(head + chunk(b"IDAT", bytes(z)) + chunk(b"IEND", b""))
 good = head + chunk(b"IDAT", zlib.compress(b"".join(b"\x00" + bytes([7] * 16) for _ in range(16)))) + chunk(b"IEND", b"")
 open(sys.argv[2], "wb").write(good[:60])
+# the corrupt PNG inside an ICO under a .png name: OIIO would hand it to its ICO reader
+ico = struct.pack("<HHH", 0, 1, 1) + struct.pack("<BBBBHHII", 16, 16, 0, 0, 1, 32, len(open(sys.argv[1], "rb").read()), 22)
+open(sys.argv[3], "wb").write(ico + open(sys.argv[1], "rb").read())
 PY
-for f in badzip.png cut.png; do
+for f in badzip.png cut.png ico.png; do
   run "$DAYBAKE_BIN" shade --heightmap "$t/$f" --cell-size 30 --azimuth 90 --elevation 20 --out "$t/s.png"
-  [ "$rc" != 0 ] && grep -q "$f: corrupt PNG" "$t/err.txt" || fail "$f: rc $rc, $(cat "$t/err.txt")"
+  [ "$rc" != 0 ] && grep -q "$f.*\(corrupt PNG\|Not a PNG\)" "$t/err.txt" || fail "$f: rc $rc, $(cat "$t/err.txt")"
   ! grep -q "libpng" "$t/err.txt" || fail "$f: libpng printed to stderr: $(cat "$t/err.txt")"
   [ "$(grep -c . "$t/err.txt")" = 1 ] || fail "$f: more than the one error line: $(cat "$t/err.txt")"
 done
