@@ -3,7 +3,6 @@
  * leaves no output behind; a failure or interrupt half way keeps the frames already written and
  * a valid manifest that lists them ("complete": false). */
 #define _POSIX_C_SOURCE 200809L /* POSIX calls (strtok_r, clock_gettime, isatty) under -std=c11 */
-#include <errno.h>
 #include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
@@ -288,6 +287,18 @@ typedef struct bake_state {
   char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
   out_name named[MAX_SINKS + 4];
   int nnamed;
+  daybake_bake_options opt;
+  const daybake_scene *sc;         /* = eff once the georeferencing is resolved */
+  int threads, workers, in_flight;
+  int nframes, first, last, count; /* the day's frames; the range baked */
+  char suffix[64];                 /* "_A-B" in file names of a --frames range, "" otherwise */
+  scene_models models;
+  daybake_trace_options to;
+  char dir[DAYBAKE_PATH_MAX];
+  char manifest_path[DAYBAKE_PATH_MAX * 2 + 32];
+  int writing;                     /* the folder is made: failures go through abort_output */
+  int dir_existed, lock_fd, listed;
+  size_t dir_existing;
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -506,211 +517,248 @@ static size_t existing_prefix(const char *dir) {
   return 0;
 }
 
+/* Frames of the day and the range to bake (--frames), with the file-name suffix of a range. */
+static daybake_status pick_frames(bake_state *st, daybake_error *err) {
+  char warning[512];
+  daybake_status s = scene_sun_frames(st->sc, st->opt.max_frames, &st->frames, &st->nframes, warning, sizeof warning, err);
+  if (s != DAYBAKE_OK) return s;
+  if (warning[0]) notice(&st->opt, "warning: %s", warning);
+  if (st->nframes < 1) return db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames");
+  st->first = st->opt.first_frame;
+  st->last = st->opt.last_frame;
+  int ranged = !(st->first < 0 && st->last < 0);
+  if (!ranged) { st->first = 0; st->last = st->nframes - 1; }
+  if (st->first < 0 || st->last < st->first || st->last >= st->nframes)
+    return db_fail(err, DAYBAKE_E_INVALID, "--frames %d:%d: the day has frames 0:%d", st->opt.first_frame,
+                   st->opt.last_frame, st->nframes - 1);
+  st->count = st->last - st->first + 1;
+  if (ranged) snprintf(st->suffix, sizeof st->suffix, "_%04d-%04d", st->first, st->last);
+  return DAYBAKE_OK;
+}
+
+static void notice_models(const daybake_bake_options *opt, const scene_models *m) {
+  notice(opt, "refraction %s: %s", m->refraction ? "on" : "off", m->refraction_why);
+  notice(opt, "curvature %s: %s", m->curvature ? "on" : "off", m->curvature_why);
+  notice(opt, "soft shadows %s: %s", m->soft ? "on" : "off", m->soft_why);
+  notice(opt, "atmosphere %s: %s", m->atmosphere ? "on" : "off", m->atmosphere_why);
+  notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
+}
+
+/* Splits the threads between frames and the tracer, then creates the tracer and prepares it for
+ * the azimuths of the range's frames that have a sun above the horizon. */
+static daybake_status open_tracer(bake_state *st, daybake_bake_stats *stats, daybake_error *err) {
+  scene_trace_options(st->sc, &st->models, &st->to);
+  bake_pipeline_plan(st->threads, st->count,
+                     (size_t)st->hm.width * (size_t)st->hm.height * (size_t)st->models.channels * sizeof(float),
+                     &st->workers, &st->to.threads, &st->in_flight);
+  if (stats) {
+    stats->threads = st->threads;
+    stats->workers = st->workers;
+    stats->trace_threads = st->to.threads;
+    stats->in_flight = st->in_flight;
+  }
+  daybake_status s = daybake_tracer_create(&st->hm, &st->to, &st->tracer, err);
+  if (s != DAYBAKE_OK) return s;
+  double *az = db_alloc((size_t)st->count, sizeof(double), err);
+  if (!az) return DAYBAKE_E_NOMEM;
+  int naz = 0;
+  for (int i = st->first; i <= st->last; i++)
+    if (st->frames[i].pos.elevation_deg > -DAYBAKE_SUN_RADIUS_DEG)
+      az[naz++] = db_wrap360(st->frames[i].pos.azimuth_deg - st->sc->terrain.north_offset);
+  s = daybake_tracer_prepare(st->tracer, az, naz, err);
+  free(az);
+  if (s != DAYBAKE_OK) return s;
+  if (*daybake_tracer_note(st->tracer)) notice(&st->opt, "%s", daybake_tracer_note(st->tracer));
+  return DAYBAKE_OK;
+}
+
+static daybake_status sky_view(bake_state *st, daybake_error *err) {
+  if (!st->models.sky_svf) return DAYBAKE_OK;
+  size_t n = (size_t)st->hm.width * (size_t)st->hm.height;
+  if (!(st->svf = db_alloc(n, sizeof(float), err)))
+    return db_fail_prefix(err, "sky-view factor for a %d x %d map: ", st->hm.width, st->hm.height);
+  return trace_sky_view_threads(&st->hm, st->sc->terrain.edge, 0, st->threads, st->svf, err);
+}
+
+static daybake_status check_atlas_size(const bake_state *st, daybake_error *err) {
+  if (st->atlas_cols <= 0) return DAYBAKE_OK;
+  double samples = (double)st->atlas_cols * st->hm.width * (double)st->atlas_rows * st->hm.height;
+  long long limit = st->opt.max_image_samples > 0 ? st->opt.max_image_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  if (samples <= (double)limit) return DAYBAKE_OK;
+  return db_fail(err, DAYBAKE_E_INVALID,
+                 "output.texture_array: the atlas would be %d x %d frames of %d x %d (%.4g samples), more than the "
+                 "image size limit of %lld samples (--max-image-samples)", st->atlas_cols, st->atlas_rows,
+                 st->hm.width, st->hm.height, samples, limit);
+}
+
+/* Everything that can be checked without touching the disk: the scene, frames, terrain, models,
+ * tracer, colour config, and every sink's settings and file name. */
+static daybake_status check_inputs(const daybake_scene *scene_in, bake_state *st, daybake_bake_stats *stats,
+                                   daybake_error *err) {
+  daybake_status s;
+  /* From here on the scene is the one with the heightmap's declared values filled in. */
+  if ((s = scene_resolve_georef(scene_in, st->eff, &st->geo, st->opt.notice, st->opt.user, err)) != DAYBAKE_OK) return s;
+  st->sc = st->eff;
+  const daybake_scene *sc = st->sc;
+  if ((s = pick_frames(st, err)) != DAYBAKE_OK) return s;
+  if ((s = scene_load_terrain(sc, st->opt.max_image_samples, &st->hm, err)) != DAYBAKE_OK) return s;
+  scene_decide_models(sc, &st->hm, st->frames, st->nframes, &st->models);
+  notice_models(&st->opt, &st->models);
+  if ((s = open_tracer(st, stats, err)) != DAYBAKE_OK) return s;
+  if ((s = sky_view(st, err)) != DAYBAKE_OK) return s;
+  if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st->color, err)) != DAYBAKE_OK) {
+    db_fail_prefix(err, "output.ocio_config: ");
+    return s;
+  }
+
+  if (st->opt.out_dir && *st->opt.out_dir) snprintf(st->dir, sizeof st->dir, "%s", st->opt.out_dir);
+  else if (sc->output.dir[0]) snprintf(st->dir, sizeof st->dir, "%s", sc->output.dir);
+  else snprintf(st->dir, sizeof st->dir, "output/%s", sc->name);
+  /* Opening a sink checks its settings (extensions, colour spaces, codecs) without touching the
+   * disk; the frame sizes and names are checked here too, all before the folder is made. */
+  if ((s = open_sinks(sc, &st->models, st->dir, st->suffix, st->count, st, err)) != DAYBAKE_OK) return s;
+  char manifest_name[96];
+  snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", st->suffix);
+  if ((s = check_output_names(sc, st, manifest_name, st->first, st->last, err)) != DAYBAKE_OK) return s;
+  return check_atlas_size(st, err);
+}
+
+/* Makes the output folder and takes its lock. A folder this call made is removed again when the
+ * lock cannot be taken; after this st->writing is set and failures go through abort_output. */
+static daybake_status start_output(bake_state *st, daybake_error *err) {
+  struct stat dst;
+  st->dir_existed = stat(st->dir, &dst) == 0;
+  st->dir_existing = existing_prefix(st->dir);
+  daybake_status s = db_mkdir_p(st->dir, err);
+  if (s != DAYBAKE_OK) { remove_new_folders(st->dir, st->dir_existing); return s; }
+  st->writing = 1;
+  /* One bake per frame in a folder: a second one would reuse the frame names and manifest. */
+  return db_folder_lock(st->dir, st->first, st->last, &st->lock_fd, err);
+}
+
+/* The manifest with everything known before the first frame: scene, models, terrain, range,
+ * georeferencing, atlas layout. */
+static daybake_status open_manifest(bake_state *st, daybake_error *err) {
+  snprintf(st->manifest_path, sizeof st->manifest_path, "%s/manifest%s.json", st->dir, st->suffix);
+  char *scene_json = daybake_scene_to_json(st->sc);
+  char *models_json = scene_models_json(&st->models);
+  if (!scene_json || !models_json) {
+    free(scene_json); free(models_json);
+    return db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+  }
+  daybake_status s = daybake_manifest_open(st->manifest_path, scene_json, &st->manifest, err);
+  if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "models", models_json, err);
+  if (s == DAYBAKE_OK) {
+    char buf[512];
+    const daybake_heightmap *hm = &st->hm;
+    snprintf(buf, sizeof buf,
+             "{\"width\": %d, \"height\": %d, \"dx\": %.10g, \"dy\": %.10g, \"base_m\": %.10g, \"relief_m\": %.10g, \"holes\": %zu}",
+             hm->width, hm->height, hm->dx, hm->dy, hm->base, (double)hm->hmax - hm->hmin, hm->holes);
+    s = daybake_manifest_set(st->manifest, "terrain", buf, err);
+  }
+  if (s == DAYBAKE_OK) {
+    char buf[256];
+    snprintf(buf, sizeof buf, "{\"first\": %d, \"last\": %d, \"day_frames\": %d, \"channels\": %d, \"method\": \"%s\"}",
+             st->first, st->last, st->nframes, st->models.channels, daybake_method_name(st->sc->light.method));
+    s = daybake_manifest_set(st->manifest, "frames_range", buf, err);
+  }
+  if (s == DAYBAKE_OK && st->geo.json) s = daybake_manifest_set(st->manifest, "georef", st->geo.json, err);
+  if (s == DAYBAKE_OK && st->atlas_cols > 0) {
+    char buf[128];
+    snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st->atlas_cols, st->atlas_rows);
+    s = daybake_manifest_set(st->manifest, "atlas", buf, err);
+  }
+  free(scene_json);
+  free(models_json);
+  return s;
+}
+
+/* Traces and writes the range's frames. */
+static daybake_status run_frames(bake_state *st, daybake_bake_result *result, double t_call, daybake_error *err) {
+  daybake_bake_stats *stats = result ? &result->stats : NULL;
+  if (result) {
+    result->frames_total = st->nframes;
+    snprintf(result->manifest, sizeof result->manifest, "%s", st->manifest_path);
+  }
+  bake_pipeline pl = {
+    .sc = st->sc, .models = &st->models, .hm = &st->hm, .svf = st->svf, .tracer = st->tracer, .frames = st->frames,
+    .first = st->first, .last = st->last, .sinks = st->sinks, .nsinks = st->nsinks, .images = st->images,
+    .manifest = st->manifest, .workers = st->workers, .trace_threads = st->to.threads, .in_flight = st->in_flight,
+    .opt = &st->opt, .result = result, .sunh = st->sunh, .day_frames = st->nframes,
+  };
+  if (stats) stats->load_s = now_s() - t_call;
+  int done = 0;
+  daybake_status s = bake_pipeline_run(&pl, &done, &st->listed, err);
+  if (result) result->frames_written = st->listed;
+  return s;
+}
+
+/* The sun-hours maps of the range, written once all its frames are traced. */
+static daybake_status write_sun_hours(bake_state *st, daybake_error *err) {
+  if (!st->sunh) return DAYBAKE_OK;
+  daybake_raster_geo geo;
+  char span[128];
+  snprintf(span, sizeof span, "%s .. %s (%d frames)", st->frames[st->first].utc_text, st->frames[st->last].utc_text,
+           st->count);
+  daybake_status s = sun_hours_write(st->sunh, st->hm.holes ? st->hm.h : NULL,
+                                     scene_raster_geo(&st->geo, &st->hm, 0, &geo), span, err);
+  if (s != DAYBAKE_OK) return s;
+  return daybake_manifest_set(st->manifest, "sun_hours", st->sunh_json, err);
+}
+
+static daybake_status finish_output(bake_state *st, daybake_error *err) {
+  daybake_status s = daybake_manifest_close(st->manifest, 1, err);
+  st->manifest = NULL;
+  db_folder_unlock(st->dir, st->lock_fd, 1); /* the PID inside is no output: same inputs, same files */
+  st->lock_fd = -1;
+  return s;
+}
+
+/* Frames already written stay, with a manifest that says the bake is incomplete; when none was
+ * written, nothing is left behind (the sinks remove their empty files on abort) and a previous
+ * bake's manifest in the folder is left as it was (the manifest is first written with the first
+ * frame). The video is finalised last, after the other outputs have removed their temp files:
+ * on a full disk that is the space its trailer needs. */
+static void abort_output(bake_state *st, daybake_error *err) {
+  abort_sinks(st, err);
+  if (st->manifest) {
+    daybake_error ignored;
+    if (st->listed > 0) daybake_manifest_close(st->manifest, 0, &ignored);
+    else daybake_manifest_discard(st->manifest);
+    st->manifest = NULL;
+  }
+  db_folder_unlock(st->dir, st->lock_fd, 1);
+  st->lock_fd = -1;
+  if (st->listed == 0 && !st->dir_existed) remove_new_folders(st->dir, st->dir_existing); /* only where empty */
+}
+
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
-  daybake_bake_options opt;
-  if (opt_in) opt = *opt_in; else daybake_bake_options_default(&opt);
   if (result) memset(result, 0, sizeof *result);
   daybake_status s = daybake_scene_validate(scene_in, err);
   if (s != DAYBAKE_OK) return s;
   double t_call = now_s();
   daybake_bake_stats *stats = result ? &result->stats : NULL;
-  if (opt.threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt.threads);
-#ifdef _OPENMP
-  int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
-#else
-  int threads = 1;
-#endif
-
   bake_state st;
   memset(&st, 0, sizeof st);
-  int nframes = 0, done = 0, listed = 0, dir_existed = 1, lock_fd = -1;
-  size_t dir_existing = 0;
-  char dir[DAYBAKE_PATH_MAX];
-  char manifest_path[DAYBAKE_PATH_MAX * 2 + 32] = "";
-  char warning[512];
-  /* From here on the scene is the one with the heightmap's declared values filled in. */
+  st.lock_fd = -1;
+  if (opt_in) st.opt = *opt_in; else daybake_bake_options_default(&st.opt);
+  if (st.opt.threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", st.opt.threads);
+#ifdef _OPENMP
+  st.threads = st.opt.threads > 0 ? st.opt.threads : omp_get_max_threads();
+#else
+  st.threads = 1;
+#endif
   if (!(st.eff = db_alloc(1, sizeof *st.eff, err))) return DAYBAKE_E_NOMEM;
-  if ((s = scene_resolve_georef(scene_in, st.eff, &st.geo, opt.notice, opt.user, err)) != DAYBAKE_OK) goto fail;
-  const daybake_scene *sc = st.eff;
-  if ((s = scene_sun_frames(sc, opt.max_frames, &st.frames, &nframes, warning, sizeof warning, err)) != DAYBAKE_OK) goto fail;
-  if (warning[0]) notice(&opt, "warning: %s", warning);
-  if (nframes < 1) { s = db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames"); goto fail; }
 
-  int first = opt.first_frame, last = opt.last_frame;
-  int ranged = !(first < 0 && last < 0);
-  if (!ranged) { first = 0; last = nframes - 1; }
-  if (first < 0 || last < first || last >= nframes) {
-    s = db_fail(err, DAYBAKE_E_INVALID, "--frames %d:%d: the day has frames 0:%d", opt.first_frame, opt.last_frame, nframes - 1);
-    goto fail;
-  }
-  int count = last - first + 1;
-  char suffix[64] = "";
-  if (ranged) snprintf(suffix, sizeof suffix, "_%04d-%04d", first, last);
-
-  if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK) goto fail;
-  scene_models models;
-  scene_decide_models(sc, &st.hm, st.frames, nframes, &models);
-  notice(&opt, "refraction %s: %s", models.refraction ? "on" : "off", models.refraction_why);
-  notice(&opt, "curvature %s: %s", models.curvature ? "on" : "off", models.curvature_why);
-  notice(&opt, "soft shadows %s: %s", models.soft ? "on" : "off", models.soft_why);
-  notice(&opt, "atmosphere %s: %s", models.atmosphere ? "on" : "off", models.atmosphere_why);
-  notice(&opt, "sky light %s: %s", models.sky_svf ? "svf" : "constant", models.sky_why);
-
-  daybake_trace_options to;
-  scene_trace_options(sc, &models, &to);
-  int workers, in_flight;
-  bake_pipeline_plan(threads, count, (size_t)st.hm.width * (size_t)st.hm.height * (size_t)models.channels * sizeof(float),
-                     &workers, &to.threads, &in_flight);
-  if (stats) {
-    stats->threads = threads;
-    stats->workers = workers;
-    stats->trace_threads = to.threads;
-    stats->in_flight = in_flight;
-  }
-  if ((s = daybake_tracer_create(&st.hm, &to, &st.tracer, err)) != DAYBAKE_OK) goto fail;
-  {
-    double *az = db_alloc((size_t)count, sizeof(double), err);
-    if (!az) { s = DAYBAKE_E_NOMEM; goto fail; }
-    int naz = 0;
-    for (int i = first; i <= last; i++)
-      if (st.frames[i].pos.elevation_deg > -DAYBAKE_SUN_RADIUS_DEG)
-        az[naz++] = db_wrap360(st.frames[i].pos.azimuth_deg - sc->terrain.north_offset);
-    s = daybake_tracer_prepare(st.tracer, az, naz, err);
-    free(az);
-    if (s != DAYBAKE_OK) goto fail;
-    if (*daybake_tracer_note(st.tracer)) notice(&opt, "%s", daybake_tracer_note(st.tracer));
-  }
-
-  size_t n = (size_t)st.hm.width * (size_t)st.hm.height;
-  if (models.sky_svf) {
-    if (!(st.svf = db_alloc(n, sizeof(float), err))) {
-      s = db_fail_prefix(err, "sky-view factor for a %d x %d map: ", st.hm.width, st.hm.height);
-      goto fail;
-    }
-    if ((s = trace_sky_view_threads(&st.hm, sc->terrain.edge, 0, threads, st.svf, err)) != DAYBAKE_OK) goto fail;
-  }
-
-  if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st.color, err)) != DAYBAKE_OK) {
-    db_fail_prefix(err, "output.ocio_config: ");
-    goto fail;
-  }
-
-  if (opt.out_dir && *opt.out_dir) snprintf(dir, sizeof dir, "%s", opt.out_dir);
-  else if (sc->output.dir[0]) snprintf(dir, sizeof dir, "%s", sc->output.dir);
-  else snprintf(dir, sizeof dir, "output/%s", sc->name);
-  /* Opening a sink checks its settings (extensions, colour spaces, codecs) without touching the
-   * disk; the frame sizes and names are checked here too, all before the folder is made. */
-  if ((s = open_sinks(sc, &models, dir, suffix, count, &st, err)) != DAYBAKE_OK) goto fail;
-  {
-    char manifest_name[96];
-    snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", suffix);
-    if ((s = check_output_names(sc, &st, manifest_name, first, last, err)) != DAYBAKE_OK) goto fail;
-  }
-  if (st.atlas_cols > 0) {
-    double samples = (double)st.atlas_cols * st.hm.width * (double)st.atlas_rows * st.hm.height;
-    long long limit = opt.max_image_samples > 0 ? opt.max_image_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
-    if (samples > (double)limit) {
-      s = db_fail(err, DAYBAKE_E_INVALID,
-                  "output.texture_array: the atlas would be %d x %d frames of %d x %d (%.4g samples), more than the "
-                  "image size limit of %lld samples (--max-image-samples)", st.atlas_cols, st.atlas_rows,
-                  st.hm.width, st.hm.height, samples, limit);
-      goto fail;
-    }
-  }
-
+  s = check_inputs(scene_in, &st, stats, err);
   /* Output starts here: everything above was checked without touching the disk. */
-  struct stat dst;
-  dir_existed = stat(dir, &dst) == 0;
-  dir_existing = existing_prefix(dir);
-  if ((s = db_mkdir_p(dir, err)) != DAYBAKE_OK) { remove_new_folders(dir, dir_existing); goto fail; }
-  /* One bake per frame in a folder: a second one would reuse the frame names and manifest. */
-  if ((s = db_folder_lock(dir, first, last, &lock_fd, err)) != DAYBAKE_OK) goto fail_output;
-
-  snprintf(manifest_path, sizeof manifest_path, "%s/manifest%s.json", dir, suffix);
-  {
-    char *scene_json = daybake_scene_to_json(sc);
-    char *models_json = scene_models_json(&models);
-    if (!scene_json || !models_json) {
-      free(scene_json); free(models_json);
-      s = db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
-      goto fail_output;
-    }
-    s = daybake_manifest_open(manifest_path, scene_json, &st.manifest, err);
-    if (s == DAYBAKE_OK) s = daybake_manifest_set(st.manifest, "models", models_json, err);
-    if (s == DAYBAKE_OK) {
-      char buf[512];
-      snprintf(buf, sizeof buf,
-               "{\"width\": %d, \"height\": %d, \"dx\": %.10g, \"dy\": %.10g, \"base_m\": %.10g, \"relief_m\": %.10g, \"holes\": %zu}",
-               st.hm.width, st.hm.height, st.hm.dx, st.hm.dy, st.hm.base, (double)st.hm.hmax - st.hm.hmin, st.hm.holes);
-      s = daybake_manifest_set(st.manifest, "terrain", buf, err);
-    }
-    if (s == DAYBAKE_OK) {
-      char buf[256];
-      snprintf(buf, sizeof buf, "{\"first\": %d, \"last\": %d, \"day_frames\": %d, \"channels\": %d, \"method\": \"%s\"}",
-               first, last, nframes, models.channels, daybake_method_name(sc->light.method));
-      s = daybake_manifest_set(st.manifest, "frames_range", buf, err);
-    }
-    if (s == DAYBAKE_OK && st.geo.json) s = daybake_manifest_set(st.manifest, "georef", st.geo.json, err);
-    if (s == DAYBAKE_OK && st.atlas_cols > 0) {
-      char buf[128];
-      snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st.atlas_cols, st.atlas_rows);
-      s = daybake_manifest_set(st.manifest, "atlas", buf, err);
-    }
-    free(scene_json);
-    free(models_json);
-    if (s != DAYBAKE_OK) goto fail_output;
-  }
-  if (result) {
-    result->frames_total = nframes;
-    snprintf(result->manifest, sizeof result->manifest, "%s", manifest_path);
-  }
-
-  bake_pipeline pl = {
-    .sc = sc, .models = &models, .hm = &st.hm, .svf = st.svf, .tracer = st.tracer, .frames = st.frames,
-    .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
-    .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
-    .opt = &opt, .result = result, .sunh = st.sunh, .day_frames = nframes,
-  };
-  if (stats) stats->load_s = now_s() - t_call;
-  s = bake_pipeline_run(&pl, &done, &listed, err);
-  if (result) result->frames_written = listed;
-  if (s != DAYBAKE_OK) goto fail_output;
-  if (st.sunh) {
-    daybake_raster_geo geo;
-    char span[128];
-    snprintf(span, sizeof span, "%s .. %s (%d frames)", st.frames[first].utc_text, st.frames[last].utc_text, count);
-    if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) != DAYBAKE_OK ||
-        (s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err)) != DAYBAKE_OK)
-      goto fail_output;
-  }
-  s = daybake_manifest_close(st.manifest, 1, err);
-  st.manifest = NULL;
-  db_folder_unlock(dir, lock_fd, 1); /* the PID inside is no output: same inputs, same files */
-  bake_state_free(&st);
-  if (stats) stats->wall_s = now_s() - t_call;
-  return s;
-
-fail_output:
-  /* Frames already written stay, with a manifest that says the bake is incomplete; when none was
-   * written, nothing is left behind (the sinks remove their empty files on abort) and a previous
-   * bake's manifest in the folder is left as it was (the manifest is first written with the first
-   * frame). The video is finalised last, after the other outputs have removed their temp files:
-   * on a full disk that is the space its trailer needs. */
-  abort_sinks(&st, err);
-  if (st.manifest) {
-    daybake_error ignored;
-    if (listed > 0) daybake_manifest_close(st.manifest, 0, &ignored);
-    else daybake_manifest_discard(st.manifest);
-    st.manifest = NULL;
-  }
-  db_folder_unlock(dir, lock_fd, 1);
-  if (listed == 0 && !dir_existed) remove_new_folders(dir, dir_existing); /* only where empty */
-  bake_state_free(&st);
-  if (stats) stats->wall_s = now_s() - t_call;
-  return s;
-
-fail:
+  if (s == DAYBAKE_OK) s = start_output(&st, err);
+  if (s == DAYBAKE_OK) s = open_manifest(&st, err);
+  if (s == DAYBAKE_OK) s = run_frames(&st, result, t_call, err);
+  if (s == DAYBAKE_OK) s = write_sun_hours(&st, err);
+  if (s == DAYBAKE_OK) s = finish_output(&st, err);
+  else if (st.writing) abort_output(&st, err);
   bake_state_free(&st);
   if (stats) stats->wall_s = now_s() - t_call;
   return s;
