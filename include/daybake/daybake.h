@@ -1,5 +1,26 @@
 /* daybake: time-of-day lightmap sequences for heightmap terrain.
- * The public C API, one header per pipeline stage; include this one to get them all. */
+ * The public C API, one header per pipeline stage; include this one to get them all.
+ *
+ * What a host may rely on:
+ * - Threads: calls on different objects may run on different threads at once; one tracer may
+ *   serve daybake_tracer_shadow from several threads; a sink or manifest is used by one thread
+ *   at a time. Thread counts are per call (daybake_trace_options.threads,
+ *   daybake_bake_options.threads): the library never calls omp_set_* and starts its own pthreads.
+ * - Process-wide state the library leaves alone: OpenMP settings, the umask, signals, locale,
+ *   the current folder, FFmpeg's log callback (only daybake_ffmpeg_log_capture, video.h, sets it,
+ *   when the host asks), OIIO/OCIO/GDAL global attributes (GDAL's error handler is pushed per
+ *   thread around each group of GDAL calls and popped again; GDALAllRegister registers drivers).
+ *   The SIMD level is a tracer option (daybake_trace_options.max_isa), not a global.
+ * - One exception: a named time zone's offsets come from glibc, whose only way to another zone is
+ *   $TZ; daybake_timezone_offset (and the bakes that use a named zone) set $TZ under a lock of
+ *   their own and put the caller's value back before returning. A host thread reading the
+ *   environment or calling localtime at that moment races with it (glibc's setenv is not
+ *   thread-safe). A fixed offset ("+02:00", "UTC") never touches $TZ.
+ * - Read, never written: $OCIO (the colour config), $DAYBAKE_DATA_DIR (the shipped data), $TZDIR.
+ * - The library never prints, never exits, and never installs a signal handler; a bake is
+ *   cancelled through daybake_bake_options' cancel flag.
+ * - Structs the caller allocates (options, results) may grow fields at the end in a minor
+ *   version; set them with the *_default functions first. */
 #ifndef DAYBAKE_H
 #define DAYBAKE_H
 

@@ -1,6 +1,7 @@
 /* daybake status codes and the error record every fallible function fills.
  * The library never prints and never exits: it returns a status and, when the caller passes a
- * daybake_error, a message naming the file, key or value at fault. */
+ * daybake_error, a message naming the file, key or value at fault. `err` is optional in every
+ * call: with NULL the same status comes back, only the message is lost. */
 #ifndef DAYBAKE_ERROR_H
 #define DAYBAKE_ERROR_H
 

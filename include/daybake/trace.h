@@ -22,8 +22,8 @@ typedef enum daybake_method {
   DAYBAKE_METHOD_SEED,          /* the seed document's flag-map algorithm, its defects 1-6 fixed */
   DAYBAKE_METHOD_SWEEP,         /* one step per sample along the dominant axis, exact near field */
   DAYBAKE_METHOD_HORIZON,       /* horizon angles by convex-hull sweeps, optionally per day */
-  DAYBAKE_METHOD_SWEEPFAST,     /* one-step sweep in float (SSE2): exact first cell, interpolated
-                                   far field, exact walks where it is marginal; <= 0.2% differ */
+  DAYBAKE_METHOD_SWEEPFAST,     /* one-step sweep in float (SSE2/AVX2/AVX-512, same bytes): exact
+                                   first cell, interpolated far field, exact walks where marginal */
   DAYBAKE_METHOD_COUNT
 } daybake_method;
 
@@ -60,6 +60,9 @@ typedef struct daybake_trace_options {
                                 d^2 / (2 R_eff) over horizontal distance d; 0: flat Earth */
   int threads;               /* threads one call uses: 0 = OpenMP's default for the calling
                                 thread (omp_get_max_threads()), 1 = the calling thread alone */
+  int max_isa;               /* sweepfast's widest vector kernel: 0 = the widest this CPU has,
+                                1 = SSE2, 2 = at most AVX2, 3 = at most AVX-512. The bytes are the
+                                same at every level; this is for timing and testing the kernels */
 } daybake_trace_options;
 
 /* method SWEEPFAST (the default, chosen from the measured trade in the README), edge OPEN, hard

@@ -38,6 +38,16 @@ typedef struct daybake_video_options {
 daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake_sink **out,
                                        daybake_error *err);
 
+/* FFmpeg logs through one process-wide callback (av_log_set_callback) that cannot be read back, so
+ * the video sink never sets it: messages of its encoder and muxer (x264's [info] lines, the mp4
+ * muxer's second pass) reach whatever callback the host has, by default FFmpeg's own (stderr, at
+ * av_log_get_level()). A program that owns its process may call this once, before any video sink
+ * exists, to hand the callback to daybake: 1 drops FFmpeg's messages and quotes the last error line
+ * of the failing thread in daybake_error's message (what the daybake CLI does); 0 puts FFmpeg's
+ * default callback back. This is the one daybake call that changes process-wide state; a host
+ * with its own av_log callback does not call it. */
+void daybake_ffmpeg_log_capture(int capture);
+
 #ifdef __cplusplus
 }
 #endif

@@ -279,11 +279,11 @@ daybake_status bench_report_png(const bench_report *rep, const char *path, dayba
   daybake_error local = {0};
   if (!err) err = &local;
   db_canvas *canvas = db_canvas_create(PLOT_W, PLOT_H, (db_rgb){1, 1, 1}, err);
-  if (!canvas) return db_fail_prefix(err, "%s: ", path);
+  if (!canvas) return db_fail_prefix(err, err->status, "%s: ", path); /* err is never NULL here */
   png_painter pp = {canvas, DAYBAKE_OK, err};
   plot_painter p = {&pp, png_line, png_frame, png_text, png_marker};
   bench_plot_paint(rep, &p);
-  daybake_status s = pp.status != DAYBAKE_OK ? db_fail_prefix(err, "%s: ", path) : db_canvas_write(canvas, path, err);
+  daybake_status s = pp.status != DAYBAKE_OK ? db_fail_prefix(err, pp.status, "%s: ", path) : db_canvas_write(canvas, path, err);
   db_canvas_free(canvas);
   return s;
 }

@@ -91,7 +91,7 @@ static daybake_status shade_load_file(const char *path, int band, double cell, d
   if (s == DAYBAKE_OK) s = scene_resolve_georef(sc, sc, geo, shade_notice, NULL, err);
   if (s == DAYBAKE_OK) s = scene_load_terrain(sc, 0, hm, err);
   if (s != DAYBAKE_OK && !strncmp(err->message, "terrain.cell_size:", 18))
-    db_fail_prefix(err, "shade: --cell-size M is required: ");
+    db_fail_prefix(err, s, "shade: --cell-size M is required: ");
   free(sc);
   return s;
 }

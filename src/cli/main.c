@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "core/internal.h"
 #include "daybake/error.h"
+#include "daybake/video.h"
 
 void cli_error(const char *fmt, ...) {
   va_list ap;
@@ -52,6 +53,7 @@ static void usage(FILE *f) {
 }
 
 int main(int argc, char **argv) {
+  daybake_ffmpeg_log_capture(1); /* this program owns its process: FFmpeg's log is ours to quote */
   if (argc < 2) { usage(stderr); return 2; }
   const char *c = argv[1];
   if (!strcmp(c, "--help") || !strcmp(c, "-h") || !strcmp(c, "help")) { usage(stdout); return 0; }

@@ -34,8 +34,8 @@ daybake_status db_fail(daybake_error *err, daybake_status status, const char *fm
   return status;
 }
 
-daybake_status db_fail_prefix(daybake_error *err, const char *fmt, ...) {
-  if (!err) return DAYBAKE_E_INTERNAL;
+daybake_status db_fail_prefix(daybake_error *err, daybake_status status, const char *fmt, ...) {
+  if (!err) return status;
   char prefix[512], old[DAYBAKE_ERROR_MESSAGE_MAX];
   va_list ap;
   va_start(ap, fmt);
@@ -51,7 +51,8 @@ daybake_status db_fail_prefix(daybake_error *err, const char *fmt, ...) {
   if (m > room) m = room;
   memcpy(err->message + n, old, m);
   err->message[n + m] = 0;
-  return err->status;
+  err->status = status;
+  return status;
 }
 
 void db_error_clear(daybake_error *err) {

@@ -21,8 +21,10 @@ extern "C" {
 /* Fill err (may be NULL) and return status, so a failure is one line: `return db_fail(err, ...);` */
 daybake_status db_fail(daybake_error *err, daybake_status status, const char *fmt, ...) DB_PRINTF(3, 4);
 
-/* Prefix an existing message with context ("terrain.heightmap: "), keeping the status. */
-daybake_status db_fail_prefix(daybake_error *err, const char *fmt, ...) DB_PRINTF(2, 3);
+/* Prefix err's message (when err is not NULL) with context ("terrain.heightmap: ") and return
+ * `status`, the failure being passed on: the status never comes from the record, which a caller
+ * may have left out. */
+daybake_status db_fail_prefix(daybake_error *err, daybake_status status, const char *fmt, ...) DB_PRINTF(3, 4);
 
 /* Clear err to DAYBAKE_OK. */
 void db_error_clear(daybake_error *err);

@@ -20,14 +20,15 @@ typedef struct db_sink_color {
 
 daybake_status db_sink_color_open(db_sink_color *c, const daybake_color_config *cfg, const char *space,
                                   const char *default_space, const char *sink_name, daybake_error *err);
-/* The frame's pixels in the output space: frame->pixels itself without a processor, else a
+/* *px = the frame's pixels in the output space: frame->pixels itself without a processor, else a
  * converted copy owned by c (valid until the next call). */
-const float *db_sink_color_apply(db_sink_color *c, const daybake_frame *frame, daybake_error *err);
-/* The frame's pixels in the output space, for sinks that convert several frames at once: frame->pixels
- * without a processor, else a converted copy in *owned (free it); c is not modified. Adds the time
- * spent to *seconds. */
-const float *db_sink_color_apply_copy(const db_sink_color *c, const daybake_frame *frame, float **owned,
-                                      double *seconds, daybake_error *err);
+daybake_status db_sink_color_apply(db_sink_color *c, const daybake_frame *frame, const float **px,
+                                   daybake_error *err);
+/* *px = the frame's pixels in the output space, for sinks that convert several frames at once:
+ * frame->pixels without a processor, else a converted copy in *owned (free it); c is not modified.
+ * Adds the time spent to *seconds. */
+daybake_status db_sink_color_apply_copy(const db_sink_color *c, const daybake_frame *frame, const float **px,
+                                        float **owned, double *seconds, daybake_error *err);
 /* Monotonic seconds, for the sinks' colour timings. */
 double db_sink_clock(void);
 /* Converts `count` pixels of `channels` in place (no-op without a processor). */

@@ -123,11 +123,14 @@ daybake_status write_images(const char *format_path, const char *write_path, OII
     }
     const void *px = images[i].pixels;
     if (!px) {
-      px = loader ? loader(ctx, i, err) : nullptr;
-      if (!px) {
+      if (!loader) {
         out->close();
-        if (!loader) return fail(err, DAYBAKE_E_INTERNAL, std::string(write_path) + ": no pixels for subimage");
-        return err ? err->status : DAYBAKE_E_IO;
+        return fail(err, DAYBAKE_E_INTERNAL, std::string(write_path) + ": no pixels for subimage");
+      }
+      daybake_status ls = loader(ctx, i, &px, err);
+      if (ls != DAYBAKE_OK) {
+        out->close();
+        return ls;
       }
     }
     if (!out->write_image(to_typedesc(images[i].type), px)) {
@@ -229,7 +232,7 @@ daybake_status db_image_write_atomic(const char *path, const db_image *images, i
     std::snprintf(fd_path, sizeof fd_path, "/proc/self/fd/%d", tmp.fd);
     st = db_gdal_write_tiff(fd_path, images, err);
     if (st != DAYBAKE_OK) {
-      db_fail_prefix(err, "%s: ", path);
+      db_fail_prefix(err, st, "%s: ", path);
       db_temp_discard(&tmp);
       return st;
     }

@@ -37,9 +37,9 @@ typedef struct db_image {
   const daybake_raster_geo *geo; /* NULL or georeferencing (written for TIFF, through GDAL) */
 } db_image;
 
-/* Supplies the pixels of subimage i when db_image.pixels is NULL (multi-subimage files whose
- * frames do not all fit in memory). Returns NULL with err filled on failure. */
-typedef const void *(*db_image_loader)(void *ctx, int i, daybake_error *err);
+/* Supplies the pixels of subimage i in *pixels when db_image.pixels is NULL (multi-subimage files
+ * whose frames do not all fit in memory). */
+typedef daybake_status (*db_image_loader)(void *ctx, int i, const void **pixels, daybake_error *err);
 
 /* Writes `count` subimages (count > 1 needs a format that holds several, i.e. EXR) to a temp file
  * db_temp_open created beside `path` (OIIO writes through an IOProxy on it, never by name), the

@@ -18,7 +18,7 @@ daybake_status db_sink_color_open(db_sink_color *c, const daybake_color_config *
   strcpy(c->space, name);
   if (!cfg) return DAYBAKE_OK;
   daybake_status s = daybake_color_processor_create(cfg, DAYBAKE_CS_LINEAR, name, &c->proc, err);
-  if (s != DAYBAKE_OK) return db_fail_prefix(err, "%s: ", sink_name);
+  if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "%s: ", sink_name);
   if (daybake_color_processor_is_noop(c->proc)) {
     daybake_color_processor_free(c->proc);
     c->proc = NULL;
@@ -32,41 +32,48 @@ double db_sink_clock(void) {
   return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-const float *db_sink_color_apply_copy(const db_sink_color *c, const daybake_frame *frame, float **owned,
-                                      double *seconds, daybake_error *err) {
+daybake_status db_sink_color_apply_copy(const db_sink_color *c, const daybake_frame *frame, const float **px,
+                                        float **owned, double *seconds, daybake_error *err) {
   *owned = NULL;
-  if (!c->proc) return frame->pixels;
+  *px = frame->pixels;
+  if (!c->proc) return DAYBAKE_OK;
   double t0 = db_sink_clock();
   size_t count = (size_t)frame->width * (size_t)frame->height;
   size_t n = count * (size_t)frame->channels;
   float *p = db_alloc(n, sizeof *p, err);
-  if (!p) return NULL;
+  if (!p) return DAYBAKE_E_NOMEM;
   memcpy(p, frame->pixels, n * sizeof *p);
-  if (daybake_color_processor_apply(c->proc, p, count, frame->channels, err) != DAYBAKE_OK) {
+  daybake_status s = daybake_color_processor_apply(c->proc, p, count, frame->channels, err);
+  if (s != DAYBAKE_OK) {
     free(p);
-    return NULL;
+    return s;
   }
   *owned = p;
+  *px = p;
   *seconds += db_sink_clock() - t0;
-  return p;
+  return DAYBAKE_OK;
 }
 
-const float *db_sink_color_apply(db_sink_color *c, const daybake_frame *frame, daybake_error *err) {
-  if (!c->proc) return frame->pixels;
+daybake_status db_sink_color_apply(db_sink_color *c, const daybake_frame *frame, const float **px,
+                                   daybake_error *err) {
+  *px = frame->pixels;
+  if (!c->proc) return DAYBAKE_OK;
   double t0 = db_sink_clock();
   size_t count = (size_t)frame->width * (size_t)frame->height;
   size_t n = count * (size_t)frame->channels;
   if (n > c->scratch_count) {
     float *p = db_alloc(n, sizeof *p, err);
-    if (!p) return NULL;
+    if (!p) return DAYBAKE_E_NOMEM;
     free(c->scratch);
     c->scratch = p;
     c->scratch_count = n;
   }
   memcpy(c->scratch, frame->pixels, n * sizeof *c->scratch);
-  if (daybake_color_processor_apply(c->proc, c->scratch, count, frame->channels, err) != DAYBAKE_OK) return NULL;
+  daybake_status s = daybake_color_processor_apply(c->proc, c->scratch, count, frame->channels, err);
+  if (s != DAYBAKE_OK) return s;
   c->seconds += db_sink_clock() - t0;
-  return c->scratch;
+  *px = c->scratch;
+  return DAYBAKE_OK;
 }
 
 daybake_status db_sink_color_apply_inplace(db_sink_color *c, float *pixels, size_t count, int channels,

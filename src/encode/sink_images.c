@@ -76,8 +76,8 @@ static daybake_status sink_images_add_frame(void *self, const daybake_frame *fra
 
   float *converted;
   double color_s = 0;
-  const float *px = db_sink_color_apply_copy(&s->color, frame, &converted, &color_s, err);
-  if (!px) return err ? err->status : DAYBAKE_E_INTERNAL;
+  const float *px;
+  if ((st = db_sink_color_apply_copy(&s->color, frame, &px, &converted, &color_s, err)) != DAYBAKE_OK) return st;
   pthread_mutex_lock(&s->lock);
   s->color_seconds += color_s;
   pthread_mutex_unlock(&s->lock);

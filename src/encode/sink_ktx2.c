@@ -183,7 +183,7 @@ static daybake_status sink_ktx2_add_frame(void *self, const daybake_frame *frame
     }
     /* filtered in linear light above; encoded to the output space only now */
     if ((st = db_sink_color_apply_inplace(&s->color, s->tmp, n, ch, err)) != DAYBAKE_OK)
-      return db_fail_prefix(err, "%s: ", s->path);
+      return db_fail_prefix(err, st, "%s: ", s->path);
     size_t values = n * ch;
     if (s->fmt.half)
       for (size_t i = 0; i < values; i++) {

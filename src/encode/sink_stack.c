@@ -100,8 +100,9 @@ static daybake_status sink_stack_add_frame(void *self, const daybake_frame *fram
   if (s->frames_expected > 0 && s->count >= s->frames_expected)
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d is one more than the %d frames announced", s->path,
                    frame->info.index, s->frames_expected);
-  const float *px = db_sink_color_apply(&s->color, frame, err);
-  if (!px) return err ? err->status : DAYBAKE_E_INTERNAL;
+  const float *px;
+  daybake_status cs = db_sink_color_apply(&s->color, frame, &px, err);
+  if (cs != DAYBAKE_OK) return cs;
   size_t n = (size_t)s->width * s->height * s->channels;
   if (s->atlas) {
     db_quantize_u8(px, n, s->cell);
@@ -120,15 +121,14 @@ static daybake_status sink_stack_add_frame(void *self, const daybake_frame *fram
 
 typedef struct exr_loader { sink_stack *s; } exr_loader;
 
-static const void *load_exr_frame(void *ctx, int i, daybake_error *err) {
+static daybake_status load_exr_frame(void *ctx, int i, const void **pixels, daybake_error *err) {
   sink_stack *s = ((exr_loader *)ctx)->s;
   size_t n = (size_t)s->width * s->height * s->channels;
   if (fseek(s->frames_file, (long)(n * sizeof(uint16_t) * (size_t)i), SEEK_SET) != 0 ||
-      fread(s->half_buf, sizeof(uint16_t), n, s->frames_file) != n) {
-    db_fail(err, DAYBAKE_E_IO, "%s: cannot read back frame %d", s->tmp_frames, i);
-    return NULL;
-  }
-  return s->half_buf;
+      fread(s->half_buf, sizeof(uint16_t), n, s->frames_file) != n)
+    return db_fail(err, DAYBAKE_E_IO, "%s: cannot read back frame %d", s->tmp_frames, i);
+  *pixels = s->half_buf;
+  return DAYBAKE_OK;
 }
 
 static void stack_remove_temps(sink_stack *s) {

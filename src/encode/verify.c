@@ -24,7 +24,7 @@ static daybake_status read_text(const char *path, long long max_bytes, char **ou
   long long size = 0;
   daybake_status s = db_open_regular(path, 0, max_bytes, &fd, &size, err);
   if (s != DAYBAKE_OK) {
-    if (s == DAYBAKE_E_INVALID) db_fail_prefix(err, "manifest size limit (max_manifest_bytes): ");
+    if (s == DAYBAKE_E_INVALID) db_fail_prefix(err, s, "manifest size limit (max_manifest_bytes): ");
     return s;
   }
   FILE *f = fdopen(fd, "rb");

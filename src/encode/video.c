@@ -83,8 +83,10 @@ typedef struct video_sink {
   int64_t frames;
 } video_sink;
 
-/* libav* log to stderr by default, but the library never prints: keep the last error line so the
- * failure message can quote it, drop everything else. */
+/* FFmpeg's log callback is process-wide and has no getter, so a library cannot install one and put
+ * the host's back: the sink leaves it alone, and only daybake_ffmpeg_log_capture (a program that
+ * owns its process: the CLI) installs this one, which keeps the calling thread's last error line
+ * for the failure message to quote and drops everything else. */
 static _Thread_local char av_last_error[256];
 
 static void av_log_quiet(void *avcl, int level, const char *fmt, va_list ap) {
@@ -92,6 +94,10 @@ static void av_log_quiet(void *avcl, int level, const char *fmt, va_list ap) {
   if (level > AV_LOG_ERROR) return;
   vsnprintf(av_last_error, sizeof av_last_error, fmt, ap);
   av_last_error[strcspn(av_last_error, "\n")] = 0;
+}
+
+void daybake_ffmpeg_log_capture(int capture) {
+  av_log_set_callback(capture ? av_log_quiet : av_log_default_callback);
 }
 
 /* av_strerror of `code`, plus the last error libav logged, if any. */
@@ -215,11 +221,11 @@ static daybake_status video_open_encoder(video_sink *v, int width, int height, i
 
   size_t n = (size_t)v->pic_w * (size_t)v->pic_h * (size_t)f->channels;
   v->work = db_alloc(n, sizeof(float), err);
-  if (!v->work) return err ? err->status : DAYBAKE_E_NOMEM;
+  if (!v->work) return DAYBAKE_E_NOMEM;
   size_t bytes_per = v->src_fmt == AV_PIX_FMT_RGB24 ? 1 : 2;
   size_t packed_ch = v->kind == VC_FFV1 ? (size_t)f->channels : 3;
   v->packed = db_alloc((size_t)v->enc_w * (size_t)v->enc_h * packed_ch, bytes_per, err);
-  if (!v->packed) return err ? err->status : DAYBAKE_E_NOMEM;
+  if (!v->packed) return DAYBAKE_E_NOMEM;
 
   v->enc = avcodec_alloc_context3(v->codec);
   v->frame = av_frame_alloc();
@@ -284,7 +290,7 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
   /* the folder too is made here, not at open: opening a sink (validation) touches no disk */
   daybake_status ts = db_mkdir_parents(v->path, err);
   if (ts == DAYBAKE_OK) ts = db_temp_open(v->path, &v->part, err);
-  if (ts != DAYBAKE_OK) return db_fail_prefix(err, "video: ");
+  if (ts != DAYBAKE_OK) return db_fail_prefix(err, ts, "video: ");
   v->started = 1; /* from here on the temp file exists and must be cleaned up */
   snprintf(v->part_url, sizeof v->part_url, "file:/proc/self/fd/%d", v->part.fd);
   if ((rc = avformat_alloc_output_context2(&v->fmt, v->ofmt, NULL, v->part_url)) < 0 || !v->fmt)
@@ -335,7 +341,7 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
                      av_get_pix_fmt_name(ff), f->width, f->height, v->enc_w, v->enc_h);
     if (f->channels == 3) {
       size_t planes = 3 * ((size_t)f->width * (size_t)f->height + (size_t)v->enc_w * (size_t)v->enc_h);
-      if (!(v->planes = db_alloc(planes, sizeof(float), err))) return err ? err->status : DAYBAKE_E_NOMEM;
+      if (!(v->planes = db_alloc(planes, sizeof(float), err))) return DAYBAKE_E_NOMEM;
     }
   }
   v->frame->format = v->pix_fmt;
@@ -428,7 +434,7 @@ static daybake_status video_add_frame(void *self, const daybake_frame *f, daybak
     double t0 = db_sink_clock();
     daybake_status s = daybake_color_processor_apply(v->proc, v->work, count, f->channels, err);
     v->color_seconds += db_sink_clock() - t0;
-    if (s != DAYBAKE_OK) { db_fail_prefix(err, "video %s: ", v->path); return s; }
+    if (s != DAYBAKE_OK) { db_fail_prefix(err, s, "video %s: ", v->path); return s; }
   }
   video_pack(v);
 
@@ -478,7 +484,8 @@ static daybake_status video_close(video_sink *v, daybake_error *err) {
   if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: writing the trailer: %s", v->path, av_err(rc, eb, sizeof eb));
   rc = avio_closep(&v->fmt->pb);
   if (rc < 0) return db_fail(err, DAYBAKE_E_IO, "video %s: closing: %s", v->part.path, av_err(rc, eb, sizeof eb));
-  if (db_temp_commit(&v->part, v->path, err) != DAYBAKE_OK) return db_fail_prefix(err, "video: ");
+  daybake_status cs = db_temp_commit(&v->part, v->path, err);
+  if (cs != DAYBAKE_OK) return db_fail_prefix(err, cs, "video: ");
   video_release(v);
   v->started = 0;
   return DAYBAKE_OK;
@@ -521,7 +528,6 @@ static const daybake_sink_ops video_ops = {
 
 daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake_sink **out, daybake_error *err) {
   *out = NULL;
-  av_log_set_callback(av_log_quiet);
   if (!opt || !opt->path || !*opt->path) return db_fail(err, DAYBAKE_E_INVALID, "video: empty path");
   const char *path = opt->path;
   video_codec kind;
@@ -560,7 +566,7 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
                    codec_table[kind].name, muxer);
 
   video_sink *v = db_calloc(1, sizeof *v, err);
-  if (!v) return err ? err->status : DAYBAKE_E_NOMEM;
+  if (!v) return DAYBAKE_E_NOMEM;
   v->kind = kind;
   v->codec = codec;
   v->ofmt = ofmt;
@@ -583,14 +589,14 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
   if (!cfg) { /* a preview is for eyes: without a config, use $OCIO or the shipped one */
     if ((s = daybake_color_config_open(NULL, &v->own_color, err)) != DAYBAKE_OK) {
       video_destroy(v);
-      db_fail_prefix(err, "video %s: ", path);
+      db_fail_prefix(err, s, "video %s: ", path);
       return s;
     }
     cfg = v->own_color;
   }
   if ((s = daybake_color_processor_create(cfg, DAYBAKE_CS_LINEAR, cs, &v->proc, err)) != DAYBAKE_OK) {
     video_destroy(v);
-    db_fail_prefix(err, "video %s: ", path);
+    db_fail_prefix(err, s, "video %s: ", path);
     return s;
   }
   if (daybake_color_processor_is_noop(v->proc)) { daybake_color_processor_free(v->proc); v->proc = NULL; }
@@ -601,6 +607,6 @@ daybake_status daybake_sink_video_open(const daybake_video_options *opt, daybake
   }
 
   *out = daybake_sink_new(&video_ops, v, err);
-  if (!*out) { video_destroy(v); return err ? err->status : DAYBAKE_E_NOMEM; }
+  if (!*out) { video_destroy(v); return DAYBAKE_E_NOMEM; }
   return DAYBAKE_OK;
 }

@@ -70,10 +70,10 @@ daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples
   daybake_status s;
   if (sc->terrain.heightmap[0]) {
     s = daybake_heightmap_load(sc->terrain.heightmap, &to, hm, err);
-    if (s != DAYBAKE_OK) db_fail_prefix(err, "terrain.heightmap: ");
+    if (s != DAYBAKE_OK) db_fail_prefix(err, s, "terrain.heightmap: ");
   } else {
     s = daybake_heightmap_generate(sc->terrain.size, sc->terrain.size, sc->terrain.seed, &to, hm, err);
-    if (s != DAYBAKE_OK) db_fail_prefix(err, "terrain (generated): ");
+    if (s != DAYBAKE_OK) db_fail_prefix(err, s, "terrain (generated): ");
   }
   return s;
 }
@@ -84,22 +84,22 @@ daybake_status scene_sun_frames(const daybake_scene *sc, int max_frames, daybake
   memset(&span, 0, sizeof span);
   daybake_status s;
   warning[0] = 0;
-  if ((s = daybake_date_parse(sc->sun.date, &span.date, err)) != DAYBAKE_OK) return db_fail_prefix(err, "sun.date: ");
-  if ((s = daybake_timezone_parse(sc->sun.timezone, &span.tz, err)) != DAYBAKE_OK) return db_fail_prefix(err, "sun.timezone: ");
-  if ((s = daybake_time_spec_parse(sc->sun.start, &span.start, err)) != DAYBAKE_OK) return db_fail_prefix(err, "sun.start: ");
-  if ((s = daybake_time_spec_parse(sc->sun.end, &span.end, err)) != DAYBAKE_OK) return db_fail_prefix(err, "sun.end: ");
+  if ((s = daybake_date_parse(sc->sun.date, &span.date, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "sun.date: ");
+  if ((s = daybake_timezone_parse(sc->sun.timezone, &span.tz, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "sun.timezone: ");
+  if ((s = daybake_time_spec_parse(sc->sun.start, &span.start, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "sun.start: ");
+  if ((s = daybake_time_spec_parse(sc->sun.end, &span.end, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "sun.end: ");
   span.step_minutes = sc->sun.frames > 0 ? 0 : sc->sun.step;
   span.frames = sc->sun.frames;
   span.max_frames = max_frames;
   if (sc->sun.mode == DAYBAKE_SUN_KEYFRAMES) {
     s = daybake_sun_frames_keyframes(sc->sun.keyframes, &span, frames, count, err);
-    if (s != DAYBAKE_OK) db_fail_prefix(err, "sun.keyframes: ");
+    if (s != DAYBAKE_OK) db_fail_prefix(err, s, "sun.keyframes: ");
     return s;
   }
   daybake_site site;
   scene_site(sc, &site);
   s = daybake_sun_frames(&site, &span, frames, count, warning, warning_size, err);
-  if (s != DAYBAKE_OK) db_fail_prefix(err, "sun: ");
+  if (s != DAYBAKE_OK) db_fail_prefix(err, s, "sun: ");
   return s;
 }
 
@@ -325,7 +325,7 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
     if (!names[i][0]) continue;
     range_name(rel[i], sizeof rel[i], names[i], suffix);
     daybake_status s = join_out(paths[i], sizeof paths[i], dir, rel[i], err);
-    if (s != DAYBAKE_OK) return db_fail_prefix(err, "%s: ", keys[i]);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "%s: ", keys[i]);
     st->named[st->nnamed] = (out_name){keys[i], ""};
     snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%.*s", (int)sizeof st->named[0].name - 1, rel[i]);
   }
@@ -368,7 +368,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     vo.height = st->hm.height;
     vo.channels = m->channels;
     daybake_sink *v;
-    if ((s = daybake_sink_video_open(&vo, &v, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.video: ");
+    if ((s = daybake_sink_video_open(&vo, &v, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "output.video: ");
     st->sinks[st->nsinks++] = v;
   }
   /* output.texture_array: a comma-separated list, the kind chosen by each file's extension. */
@@ -411,7 +411,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     } else {
       return db_fail(err, DAYBAKE_E_INVALID, "output.texture_array: '%s' must end in .ktx2, .exr or .atlas.png", tok);
     }
-    if (s != DAYBAKE_OK) return db_fail_prefix(err, "output.texture_array: ");
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "output.texture_array: ");
     st->sinks[st->nsinks++] = k;
     if (st->nnamed < MAX_SINKS) st->named[st->nnamed++] = (out_name){"output.texture_array", ""};
     snprintf(st->named[st->nnamed - 1].name, sizeof st->named[0].name, "%s", name);
@@ -427,7 +427,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.colorspace = nonempty(sc->output.image_colorspace);
     daybake_raster_geo geo;
     io.geo = scene_raster_geo(&st->geo, &st->hm, sc->terrain.nodata_hole, &geo);
-    if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
+    if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "output.images: ");
     if (st->nsinks >= MAX_SINKS) return db_fail(err, DAYBAKE_E_INVALID, "output: too many files");
     st->sinks[st->nsinks++] = st->images;
   }
@@ -576,7 +576,7 @@ static daybake_status sky_view(bake_state *st, daybake_error *err) {
   if (!st->models.sky_svf) return DAYBAKE_OK;
   size_t n = (size_t)st->hm.width * (size_t)st->hm.height;
   if (!(st->svf = db_alloc(n, sizeof(float), err)))
-    return db_fail_prefix(err, "sky-view factor for a %d x %d map: ", st->hm.width, st->hm.height);
+    return db_fail_prefix(err, DAYBAKE_E_NOMEM, "sky-view factor for a %d x %d map: ", st->hm.width, st->hm.height);
   return trace_sky_view_threads(&st->hm, st->sc->terrain.edge, 0, st->threads, st->svf, err);
 }
 
@@ -606,10 +606,8 @@ static daybake_status check_inputs(const daybake_scene *scene_in, bake_state *st
   notice_models(&st->opt, &st->models);
   if ((s = open_tracer(st, stats, err)) != DAYBAKE_OK) return s;
   if ((s = sky_view(st, err)) != DAYBAKE_OK) return s;
-  if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st->color, err)) != DAYBAKE_OK) {
-    db_fail_prefix(err, "output.ocio_config: ");
-    return s;
-  }
+  if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st->color, err)) != DAYBAKE_OK)
+    return db_fail_prefix(err, s, "output.ocio_config: ");
 
   if (st->opt.out_dir && *st->opt.out_dir) snprintf(st->dir, sizeof st->dir, "%s", st->opt.out_dir);
   else if (sc->output.dir[0]) snprintf(st->dir, sizeof st->dir, "%s", sc->output.dir);

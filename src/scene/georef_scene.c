@@ -66,7 +66,7 @@ daybake_status scene_resolve_georef(const daybake_scene *in, daybake_scene *out,
   }
   const char *path = in->terrain.heightmap;
   daybake_status s = daybake_heightmap_georef(path, in->terrain.band, &geo->g, err);
-  if (s != DAYBAKE_OK) return db_fail_prefix(err, "terrain.heightmap: ");
+  if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "terrain.heightmap: ");
   const daybake_georef *g = &geo->g;
 #define GIVEN(sec, key) daybake_scene_key_given(in, sec, key)
   taken t = {{0}, 0, notice, user, path};

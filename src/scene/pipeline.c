@@ -115,7 +115,7 @@ static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slo
   daybake_status s;
   double t0 = now_s();
   if (!night) {
-    if ((s = daybake_tracer_shadow(in->tracer, az, el, vis, err)) != DAYBAKE_OK) return db_fail_prefix(err, "frame %d: ", i);
+    if ((s = daybake_tracer_shadow(in->tracer, az, el, vis, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "frame %d: ", i);
     double t1 = now_s();
     *trace_s += t1 - t0;
     t0 = t1;
@@ -192,7 +192,7 @@ static void *worker_main(void *arg) {
       double t0 = now_s();
       s = daybake_sink_add_frame(in->sinks[k], &slot->frame, &rec, &e);
       sink_s[k] += now_s() - t0;
-      if (s != DAYBAKE_OK) db_fail_prefix(&e, "frame %d: %s: ", i, daybake_sink_name(in->sinks[k]));
+      if (s != DAYBAKE_OK) db_fail_prefix(&e, s, "frame %d: %s: ", i, daybake_sink_name(in->sinks[k]));
       else if (in->sinks[k] == in->images) slot->image_rec = rec;
     }
     pthread_mutex_lock(&p->mu);
@@ -238,7 +238,7 @@ static void *ordered_main(void *arg) {
     pthread_mutex_lock(&p->mu);
     p->sink_s[k] += dt;
     if (s != DAYBAKE_OK) {
-      db_fail_prefix(&e, "frame %d: %s: ", in->first + f, daybake_sink_name(sink));
+      db_fail_prefix(&e, s, "frame %d: %s: ", in->first + f, daybake_sink_name(sink));
       pipe_fail_locked(p, s, &e);
     } else {
       p->progress[a->j] = f + 1;
@@ -256,7 +256,7 @@ static void *ordered_main(void *arg) {
     pthread_mutex_lock(&p->mu);
     p->sink_s[k] += dt;
     if (s != DAYBAKE_OK) {
-      db_fail_prefix(&e, "%s: ", daybake_sink_name(sink));
+      db_fail_prefix(&e, s, "%s: ", daybake_sink_name(sink));
       pipe_fail_locked(p, s, &e);
     }
     pthread_mutex_unlock(&p->mu);
@@ -389,7 +389,7 @@ daybake_status bake_pipeline_run(const bake_pipeline *in, int *done_out, int *li
     double t0 = now_s();
     s = daybake_sink_finish(in->sinks[k], err);
     p.sink_s[k] += now_s() - t0;
-    if (s != DAYBAKE_OK) db_fail_prefix(err, "%s: ", daybake_sink_name(in->sinks[k]));
+    if (s != DAYBAKE_OK) db_fail_prefix(err, s, "%s: ", daybake_sink_name(in->sinks[k]));
   }
   int listed = done;
   if (s != DAYBAKE_OK) {

@@ -329,7 +329,7 @@ typedef struct ini_ctx {
 static daybake_status ini_fail_here(ini_ctx *c, daybake_status s) {
   c->status = s;
   c->fail_line = c->line;
-  db_fail_prefix(c->err, "%s:%d: ", c->label, c->line);
+  db_fail_prefix(c->err, s, "%s:%d: ", c->label, c->line);
   return s;
 }
 
@@ -516,7 +516,7 @@ daybake_status daybake_scene_set(daybake_scene *sc, const char *assignment, dayb
   const key_def *k = find_key(section, key);
   if (!k) return db_fail(err, DAYBAKE_E_INVALID, "--set: unknown key %s.%s", section, key);
   daybake_status s = set_key(sc, k, eq + 1, NULL, err);
-  if (s != DAYBAKE_OK) db_fail_prefix(err, "--set ");
+  if (s != DAYBAKE_OK) db_fail_prefix(err, s, "--set ");
   return s;
 }
 

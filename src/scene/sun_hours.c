@@ -41,7 +41,7 @@ daybake_status sun_hours_open(const char *hours_path, const char *irradiation_pa
     ok = (s->irradiation_path = db_strdup(irradiation_path, err)) && (s->energy = db_calloc(n, sizeof(int64_t), err));
   if (!ok) {
     sun_hours_free(s);
-    return db_fail_prefix(err, "sun hours: ");
+    return db_fail_prefix(err, DAYBAKE_E_NOMEM, "sun hours: ");
   }
   *out = s;
   return DAYBAKE_OK;
@@ -75,7 +75,7 @@ static daybake_status write_map(const char *path, const int64_t *acc, double uni
                                 const char *span_text, daybake_error *err) {
   size_t n = (size_t)w * (size_t)h;
   float *px = db_alloc(n, sizeof(float), err);
-  if (!px) return db_fail_prefix(err, "%s: ", path);
+  if (!px) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "%s: ", path);
   int holes = 0;
   for (size_t k = 0; k < n; k++) {
     if (holes_h && isnan(holes_h[k])) { px[k] = -9999.0f; holes = 1; continue; }

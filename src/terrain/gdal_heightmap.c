@@ -162,7 +162,7 @@ static daybake_status read_georef(GDALDatasetH ds, const char *path, int band, d
   if (srs) {
     const char *wkt = GDALGetProjectionRef(ds);
     if (wkt && *wkt) {
-      if (!(g->crs_wkt = db_strdup(wkt, err))) return db_fail_prefix(err, "terrain: heightmap '%s': ", path);
+      if (!(g->crs_wkt = db_strdup(wkt, err))) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: heightmap '%s': ", path);
     }
     const char *name = OSRGetName(srs);
     snprintf(g->crs_name, sizeof g->crs_name, "%s", name ? name : "unnamed CRS");
@@ -289,7 +289,7 @@ static daybake_status read_band(GDALDatasetH ds, const char *path, int band, lon
                    path, band, GDALGetDataTypeName(dt));
   size_t n = (size_t)w * (size_t)h, elem = terrain_sample_size(type);
   void *data = db_alloc(n, elem, err);
-  if (!data) return db_fail_prefix(err, "terrain: heightmap '%s': ", path);
+  if (!data) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: heightmap '%s': ", path);
   if (GDALRasterIO(b, GF_Read, 0, 0, w, h, data, w, h, gdal_type(type), 0, 0) != CE_None) {
     free(data);
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: cannot read the samples of heightmap '%s' band %d: %s", path, band,

@@ -288,7 +288,7 @@ daybake_status daybake_heightmap_generate(int width, int height, uint64_t seed,
   memset(out, 0, sizeof *out);
   terrain_resolved r;
   daybake_status st = terrain_resolve_options(opt, 1, &r, err);
-  if (st != DAYBAKE_OK) return db_fail_prefix(err, "generated terrain: ");
+  if (st != DAYBAKE_OK) return db_fail_prefix(err, st, "generated terrain: ");
   st = terrain_check_size(width, height, "generated terrain", err);
   if (st != DAYBAKE_OK) return st;
   const int periodic = opt ? opt->periodic : 0;
@@ -318,7 +318,7 @@ daybake_status daybake_heightmap_generate(int width, int height, uint64_t seed,
 
   size_t n = (size_t)width * (size_t)height;
   float *h = db_alloc(n, sizeof(float), err);
-  if (!h) return db_fail_prefix(err, "generated terrain %d x %d: ", width, height);
+  if (!h) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "generated terrain %d x %d: ", width, height);
 
   /* warp nodes every `step` columns: a power of two near 1/64 of the warp's shortest wavelength */
   int step = 1;

@@ -147,7 +147,7 @@ static daybake_status build_heights(const void *data, terrain_sample_type type, 
                    hi - base);
 
   float *h = db_alloc(n, sizeof(float), err);
-  if (!h) return db_fail_prefix(err, "terrain: %s: heights: ", what);
+  if (!h) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: %s: heights: ", what);
   float fmax = 0.0f;
 #pragma omp parallel for reduction(max : fmax) schedule(static)
   for (long long k = 0; k < nn; k++) {
@@ -174,7 +174,7 @@ static daybake_status build_heights(const void *data, terrain_sample_type type, 
     daybake_status st = terrain_fill_holes(out, err);
     if (st != DAYBAKE_OK) {
       daybake_heightmap_free(out);
-      return db_fail_prefix(err, "terrain: %s: ", what);
+      return db_fail_prefix(err, st, "terrain: %s: ", what);
     }
   }
   return DAYBAKE_OK;
@@ -201,7 +201,7 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   if (!path || !*path) return db_fail(err, DAYBAKE_E_INVALID, "terrain: heightmap path is empty");
   terrain_resolved r;
   daybake_status st = terrain_resolve_options(opt, 0, &r, err);
-  if (st != DAYBAKE_OK) return db_fail_prefix(err, "heightmap '%s': ", path);
+  if (st != DAYBAKE_OK) return db_fail_prefix(err, st, "heightmap '%s': ", path);
   terrain_image img;
   int band = opt && opt->band > 0 ? opt->band : 1;
   if (opt && opt->band < 0) return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d is not a band number (1, 2, ...)", opt->band);

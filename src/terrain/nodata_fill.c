@@ -123,11 +123,11 @@ daybake_status terrain_fill_holes(daybake_heightmap *hm, daybake_error *err) {
   if (holes == n)
     return db_fail(err, DAYBAKE_E_FORMAT, "all %zu samples are missing, nothing to fill holes from", n);
   fill_acc *acc = db_alloc(holes, sizeof *acc, err);
-  if (!acc) return db_fail_prefix(err, "filling %zu holes: ", holes);
+  if (!acc) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "filling %zu holes: ", holes);
   long *last = db_alloc((size_t)hm->width + 2 * ((size_t)hm->width + (size_t)hm->height), sizeof *last, err);
   if (!last) {
     free(acc);
-    return db_fail_prefix(err, "filling %zu holes: ", holes);
+    return db_fail_prefix(err, DAYBAKE_E_NOMEM, "filling %zu holes: ", holes);
   }
   double lo = hm->hmin, hi = hm->hmax;
   while (holes > 0) {

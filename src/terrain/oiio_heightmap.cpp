@@ -53,7 +53,8 @@ daybake_status read_first_channel(const char *path, long long max_samples, terra
   // device is refused here rather than waited on.
   int fd = -1;
   long long file_size = 0;
-  if (db_open_regular(path, 0, 0, &fd, &file_size, err) != DAYBAKE_OK) return db_fail_prefix(err, "terrain: heightmap: ");
+  daybake_status os = db_open_regular(path, 0, 0, &fd, &file_size, err);
+  if (os != DAYBAKE_OK) return db_fail_prefix(err, os, "terrain: heightmap: ");
   close(fd);
   if (file_size == 0)
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is an empty file", path);
@@ -91,7 +92,7 @@ daybake_status read_first_channel(const char *path, long long max_samples, terra
     return db_fail(err, DAYBAKE_E_NOMEM, "terrain: heightmap '%s' (%d x %d) is too large", path,
                    spec.width, spec.height);
   void *data = db_alloc(n, elem, err);
-  if (!data) return db_fail_prefix(err, "terrain: heightmap '%s': ", path);
+  if (!data) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: heightmap '%s': ", path);
   if (!in->read_image(0, 0, 0, 1, read_as, data)) {
     std::string msg = one_line(in->geterror());
     // Some readers also post to the global error; take it, so it is not reported later (or

@@ -327,17 +327,17 @@ static inline void sf_finish(const sf_frame *f, float z0, float best, float bu, 
 #endif
 #endif
 
-static int sf_max_isa = 3;
-void trace_sweepfast_set_max_isa(int level) { sf_max_isa = level; }
 static long sf_handover_line = -1;
 void trace_sweepfast_set_handover_line(long line) { sf_handover_line = line; }
 
-/* The widest kernel this CPU runs (and sf_max_isa allows): 3 AVX-512, 2 AVX2, 1 SSE2 or none. */
-static int sf_isa(void) {
+/* The widest kernel this CPU runs and max_isa allows (0: any): 3 AVX-512, 2 AVX2, 1 SSE2 or none. */
+static int sf_isa(int max_isa) {
+  if (max_isa <= 0) max_isa = 3;
 #ifdef SF_WIDE
-  if (sf_max_isa >= 3 && __builtin_cpu_supports("avx512f")) return 3;
-  if (sf_max_isa >= 2 && __builtin_cpu_supports("avx2")) return 2;
+  if (max_isa >= 3 && __builtin_cpu_supports("avx512f")) return 3;
+  if (max_isa >= 2 && __builtin_cpu_supports("avx2")) return 2;
 #endif
+  (void)max_isa;
   return 1;
 }
 
@@ -443,7 +443,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   /* x-major: the last SF_TILE output columns (see sf_ring_flush). */
   float *ring = g.x_major ? db_alloc((size_t)SF_TILE * (size_t)nn, sizeof(float), err) : NULL;
   if (g.x_major && !ring) { free(buf); return DAYBAKE_E_NOMEM; }
-  const int isa = sf_isa();
+  const int isa = sf_isa(opt->max_isa);
   int nthreads = trace_threads(opt);
   if (nthreads > nn / 256) nthreads = nn / 256 > 1 ? nn / 256 : 1;
   sweep_sync sync;

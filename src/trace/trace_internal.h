@@ -57,12 +57,6 @@ extern const trace_method_ops trace_sweep_ops;
 extern const trace_method_ops trace_horizon_ops;
 extern const trace_method_ops trace_sweepfast_ops;
 
-/* sweepfast's widest vector kernel: 3 = AVX-512 where the CPU has it (the default), 2 = at most
- * AVX2, 1 = SSE2 only.
- * The bytes are the same either way (tests/trace/test_sweepfast_isa.c); this exists for that test
- * and for timing the two. Process-wide: not to be changed while frames are traced. */
-void trace_sweepfast_set_max_isa(int level);
-
 /* sweepfast's hand-over to one thread (sweep_sync.h) happens only when other work takes the cores;
  * a line >= 0 makes the first waiting thread take the frame over from that line on, so that the
  * test of its bytes (tests/trace/test_sweepfast.c) does not depend on the machine's load; -1 (the

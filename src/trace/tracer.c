@@ -102,6 +102,9 @@ daybake_status daybake_tracer_create(const daybake_heightmap *hm, const daybake_
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: horizon tolerance %g deg is outside (0, 45]", o.horizon_tolerance_deg);
   if (o.threads < 0)
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: %d is not a thread count", o.threads);
+  if (o.max_isa < 0 || o.max_isa > 3)
+    return db_fail(err, DAYBAKE_E_INVALID, "tracer: max_isa %d is not 0 (any), 1 (SSE2), 2 (AVX2) or 3 (AVX-512)",
+                   o.max_isa);
   if (!(o.earth_radius_eff_m >= 0) || !isfinite(o.earth_radius_eff_m))
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: effective Earth radius %g m is negative", o.earth_radius_eff_m);
 

@@ -8,9 +8,11 @@ int main(void) {
   db_error_clear(&err);
   CHECK(db_fail(&err, DAYBAKE_E_INVALID, "key %s", "sun.date") == DAYBAKE_E_INVALID);
   CHECK(strcmp(err.message, "key sun.date") == 0);
-  db_fail_prefix(&err, "preset.ini: ");
+  CHECK(db_fail_prefix(&err, DAYBAKE_E_INVALID, "preset.ini: ") == DAYBAKE_E_INVALID);
   CHECK(strcmp(err.message, "preset.ini: key sun.date") == 0);
   CHECK(err.status == DAYBAKE_E_INVALID);
+  /* without a record the status passed in comes back (it never comes from the record) */
+  CHECK(db_fail_prefix(NULL, DAYBAKE_E_FORMAT, "preset.ini: ") == DAYBAKE_E_FORMAT);
   CHECK(strcmp(daybake_status_name(DAYBAKE_E_IO), "io") == 0);
 
   CHECK_NEAR(db_wrap360(-90), 270, 0);

@@ -38,9 +38,9 @@ static void check_vector_widths(void) {
       for (int ia = 0; ia < 5; ia++)
         for (int ee = 0; ee < 3; ee++) {
           daybake_trace_options o = scene_options(DAYBAKE_METHOD_SWEEPFAST, edges[ee]);
-          trace_sweepfast_set_max_isa(1);
+          o.max_isa = 1;
           CHECK(scene_trace(&hm, &o, azs[ia], els[ie], base) == DAYBAKE_OK);
-          trace_sweepfast_set_max_isa(level);
+          o.max_isa = level;
           CHECK(scene_trace(&hm, &o, azs[ia], els[ie], wide) == DAYBAKE_OK);
           if (memcmp(base, wide, n * sizeof(float)) != 0) {
             fprintf(stderr, "kernel level %d differs from SSE2 at az %g el %g edge %d\n", level, azs[ia], els[ie], (int)edges[ee]);
@@ -49,7 +49,6 @@ static void check_vector_widths(void) {
           compared++;
         }
   }
-  trace_sweepfast_set_max_isa(3);
   if (!compared) printf("note: this CPU has neither AVX2 nor AVX-512: only the SSE2 kernel runs\n");
   free(base);
   free(wide);
