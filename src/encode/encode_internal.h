@@ -52,7 +52,4 @@ void db_checksum_pixels(const void *data, size_t count, size_t elem_size, char h
 daybake_status db_checksum_image_file(const char *path, int nofollow, long long max_samples, char hex[33],
                                       daybake_error *err);
 
-/* The file part of a path. */
-const char *db_path_basename(const char *path);
-
 #endif

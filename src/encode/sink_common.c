@@ -115,8 +115,3 @@ int db_frame_attrs(const daybake_frame_info *info, const char *colorspace, db_im
   a[n++] = (db_image_attr){.name = "Software", .kind = DB_ATTR_TEXT, .text = "daybake " DAYBAKE_VERSION_STRING};
   return n;
 }
-
-const char *db_path_basename(const char *path) {
-  const char *s = strrchr(path, '/');
-  return s ? s + 1 : path;
-}

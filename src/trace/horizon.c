@@ -2,39 +2,21 @@
  * upper-convex-hull sweep along parallel lines (Stewart 1998; Timonen & Westerholm 2010), and a
  * per-day precompute of those angles for the azimuths the day's sun covers.
  *
- * Lines: in the line frame of sweep_geom.h (major axis = the axis the sun direction crosses
- * fastest), HORIZON_SUBLINES lines per cell across the minor axis pass the map in the sun
- * direction, crossing each major line at minor position (c - sub*t*k)/sub (k = major steps from
- * the sun-side edge). The profile of a line: its crossings of the major lines and of the minor
- * lines (there the bilinear surface is the linear mix of two samples: exact points), plus the
- * midpoint of a step that stays inside one cell where the patch's twist bulges it above its chord
- * (always so on a diagonal). Walking a line from the sun side, a point's horizon is its tangent to
- * the upper convex hull of the profile points at least HORIZON_NEAR_STEPS steps ahead (popped in
- * amortised O(1); the tangent found from the top); each crossing keeps its tangent point.
- * Resampling: a sample lies between two crossings of its major line, at most 1/sub cell from its
- * ray; its far-field slope is the weighted mean of (tangent height - sample height) / distance of
- * the two (the nearer decides where one has nothing ahead). The first HORIZON_NEAR_STEPS steps are
- * exact: max of (patch - h)/d per cell piece in closed form, including the patch's own slope at
- * the sample (d -> 0+, DESIGN.md). Diagonals are snapped to t = +-1 (lines through the samples).
- *
- * Measured (tests/trace, README): at most 0.20% (Mont Blanc), 0.34% (Jacksboro), 0.12% (1024^2
- * generated) of sun-facing samples disagree with the reference at 2-70 degrees, 0 on the axes
- * (before: 1.2%, 1.9%, 0.32%); what is left is the resampling of lines beside the ray and the
- * chord of each cell piece. Cost: about 3.5 x the one-line-per-cell sweep, 145 ms per azimuth at
- * 1024^2 on one core (the old one: 41 ms); sky view pays it per direction.
- *
- * Precompute (prepare): K azimuths, either the fewest of the day's own distinct azimuths that
- * leave no gap wider than horizon_tolerance_deg with a frame in it (those frames exact) or,
- * when fewer, evenly spaced ones over only the arc the day spans; stored as 16-bit angles; a frame
- * interpolates linearly between the two nearest. Interpolating costs accuracy fast: a June day at
- * 1024^2 disagrees on 0.10% with each frame's own azimuth (K = 94), 0.5% at 3 degrees (K = 85),
- * 1.7% at 5 degrees (K = 51). Over HORIZON_PRECOMPUTE_CAP_BYTES it falls back to a per-frame
- * horizon (horizon_plan.h says why).
- * Edges: clamp and wrap start each line one map length beyond the sun-side edge (terrain farther
- * away is ignored). Curvature answers DAYBAKE_E_UNSUPPORTED (the drop d^2/2R depends on the
- * viewer, which breaks the hull: not written). Precision: hull and near-field arithmetic in double
- * on float heights (slopes compared cross-multiplied, both distances positive); stored tangent
- * points in float. Same bytes whatever the thread count (each line and sample is independent). */
+ * Lines: in the line frame of sweep_geom.h, HORIZON_SUBLINES lines per cell across the minor axis
+ * pass the map in the sun direction. A line's profile is its crossings of the major and minor grid
+ * lines (exact points of the bilinear surface) plus the midpoint of a step inside one cell where
+ * the patch's twist lifts it above its chord. Walking a line from the sun side, a point's horizon
+ * is its tangent to the upper convex hull of the profile points at least HORIZON_NEAR_STEPS steps
+ * ahead (amortised O(1)). A sample takes the distance-weighted far-field slope of the two
+ * crossings of its major line beside it; its first HORIZON_NEAR_STEPS steps are exact (max of
+ * (patch - h)/d per cell piece in closed form, including the patch's own slope, DESIGN.md).
+ * Precompute (prepare): K azimuths, the fewest of the day's own that leave no gap wider than
+ * horizon_tolerance_deg, or evenly spaced over the arc the day spans when fewer; 16-bit angles, a
+ * frame interpolates between the two nearest; over HORIZON_PRECOMPUTE_CAP_BYTES a per-frame
+ * horizon instead (horizon_plan.h). Accuracy and cost: README tables, `daybake bench`.
+ * Edges: clamp and wrap start each line one map length beyond the sun-side edge. Curvature is
+ * DAYBAKE_E_UNSUPPORTED (the drop depends on the viewer, which breaks the hull). Hull and near
+ * field in double on float heights; same bytes whatever the thread count. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>

@@ -1,32 +1,23 @@
-/* Tracer method "sweep" (the default): one pass over the grid per frame, lines processed from the
- * sun side (parallel along each line, lines in order), each sample reusing what its neighbours
- * on the previous line found about their rays.
+/* Tracer method "sweep": one pass over the grid per frame, lines processed from the sun side
+ * (parallel along each line, lines in order), each sample reusing what its neighbours on the
+ * previous line found about their rays; in double, the accurate companion of sweepfast (the
+ * default, sweep_fast.c).
  *
  * Per sample (ray r from p, u = steps along the major axis, see sweep_geom.h):
  *  1. near field: the exact patch test (analytic max of patch - ray on each cell piece) over the
- *     first SWEEP_NEAR_STEPS steps: the patch itself rising above the ray is where one-step
- *     methods err most;
- *  2. far field, exact: the two neighbouring rays of the previous line (one step toward the sun,
- *     minor offsets floor/ceil of n + t) stored where their maximum of (surface - ray) lies; the
- *     same stretch of r (SWEEP_WINDOW_* steps around it) is tested exactly. Every value found is a
- *     real point of r: it can never add a false shadow;
- *  3. far field, propagated: the neighbours' shadow heights E (height a sample would need to see
- *     the sun, E(p) = sup_{d>0} surface - d tan(el) - d^2/2R) interpolated linearly to r. Linear
- *     interpolation of E is not exact (E is convex across rays where the surface is linear, and
- *     concave next to summits and ridges on grid lines, so it errs both ways, by up to a few
- *     metres on Mont Blanc); it is used only to decide whether r MAY be blocked farther away:
- *     when it comes within SWEEP_TAU metres of blocking and 1-2 found nothing, r is walked
- *     exactly to its end (1% of samples on the real DEMs at 2..20 deg).
- * The mask is thus exact except where the propagated estimate misses a blocker by more than tau
- * (measured: <= 0.003% of sun-facing samples on both real DEMs, 2..70 deg; README tables).
- *
- * Precision: E is stored as float (metres above hm->base, the precision of the heights
- * themselves) and D (steps to the maximum) as float; every test runs in double relative to the
- * sample's own height. Curvature: the propagated estimate subtracts the neighbours' drop at their
- * maximum (d + L)^2/2R ~ L^2/2R + L*D/R; the exact tests include it exactly.
- * Soft shadows: at the maximum found, the ray clears the terrain by h - E over D metres, so the
- * terrain's elevation there seen from the sample is atan(tan(el) + (E - h)/D), exact at the
- * shadow edge where the penumbra lies; the visible disk fraction is the circular segment. */
+ *     first SWEEP_NEAR_STEPS steps, where one-step methods err most;
+ *  2. far field, exact: the two neighbouring rays of the previous line store where their maximum
+ *     of (surface - ray) lies; the same stretch of r (SWEEP_WINDOW_* steps around it) is tested
+ *     exactly. Every value found is a real point of r: it can never add a false shadow;
+ *  3. far field, propagated: the neighbours' shadow heights E(p) = sup_{d>0} surface - d tan(el)
+ *     - d^2/2R interpolated linearly to r. That is not exact (E is convex or concave across rays),
+ *     so it only decides whether r MAY be blocked farther away: within SWEEP_TAU metres of
+ *     blocking with nothing found by 1-2, r is walked exactly to its end.
+ * The mask is thus exact except where the estimate misses a blocker by more than tau (README
+ * tables). E and D (steps to the maximum) are float, every test double relative to the sample's
+ * height; curvature enters the estimate as the neighbours' drop at their maximum and the exact
+ * tests exactly. Soft: at the maximum found the terrain's elevation seen from the sample is
+ * atan(tan(el) + (E - h)/D), exact at the shadow edge; the visible disk is the circular segment. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <omp.h>

@@ -1,6 +1,7 @@
 /* Tracer method "sweepfast": a lean one-step sweep (exact first cell, interpolated far field,
  * exact walks where that is marginal) in float, 16, 8 or 4 samples at a time (AVX-512, AVX2 or
- * SSE2, whichever the CPU has: the same bytes on all three): the fast method.
+ * SSE2, the widest the CPU has and daybake_trace_options.max_isa allows: the same bytes on all
+ * three): the default method.
  *
  * The grid is seen as lines across the major axis (sweep_geom.h), processed from the sun side.
  * Each sample p keeps its shadow height H(p) = sup_{d>0} surface(d) - d tan(el) - d^2/2R along its
@@ -17,12 +18,9 @@
  * estimate decides and lies within its own uncertainty of h(p) (a band of SF_TAU_SPREAD times the
  * two neighbours' disagreement, where their maxima are not in their first cell, plus SF_TAU_BEND
  * times the cubic and linear interpolations' disagreement, plus SF_TAU_METRES), the sample's ray
- * is walked exactly (surface.c, block-maximum pyramid) and H is bounded by the answer. Measured:
- * <= 0.100% (Mont Blanc) and <= 0.108% (Jacksboro) of sun-facing samples differ from the
- * reference at 2..70 deg, walks on ~1-2.5% of samples at low sun, none where the far point lies on
- * a sample (axes, diagonals). Soft shadows skip the walks. The walks are most of a low, off-axis
- * frame's time (~0.7 us each; a leaner line-frame walker and software prefetching, both tried,
- * were no faster).
+ * is walked exactly (surface.c, block-maximum pyramid) and H is bounded by the answer; no walk is
+ * needed where the far point lies on a sample (axes, diagonals), and soft shadows skip the walks.
+ * Accuracy, walk rates and cost: README tables, `daybake bench`.
  * Layout: lines must be contiguous to vectorise, so an x-major frame reads a transposed copy of
  * the heights kept by the tracer (4 bytes per sample) and keeps its last SF_TILE columns in a ring
  * that is written out in transposed 4 x 4 blocks; y-major frames write their rows in place.

@@ -1,7 +1,7 @@
 /* The vectorised hard-shadow line update of sweepfast (sweep_fast.c), written once over a small set
- * of vector macros and included once per instruction set (SSE2, AVX2), so that both widths run the
- * same arithmetic in the same order on every lane: the bytes do not depend on which one a machine
- * has. No FMA (it would round differently); float throughout, as sf_piece_max + sf_finish.
+ * of vector macros and included once per instruction set (SSE2, AVX2, AVX-512), so that every width
+ * runs the same arithmetic in the same order on every lane: the bytes do not depend on which one a
+ * machine has. No FMA (it would round differently); float throughout, as sf_piece_max + sf_finish.
  *
  * Before including, define: SFL_NAME (function name), SFL_ATTR (function attributes), SFL_V (vector
  * type), SFL_M (lane mask type), SFL_N (lanes), the arithmetic SFL_SET1, SFL_LOAD, SFL_STORE,

@@ -2,12 +2,9 @@
  * owns a chunk of every line and may start line k once both neighbouring chunks (left, right;
  * -1 = none) have finished line k - 1, which is all a sample of line k reads. No barrier per line.
  *
- * A wait spins briefly (a chunk of a line takes microseconds, and a neighbour that is running
- * arrives within that) and then sleeps on a condition variable until a neighbour publishes. A
- * wait that only spun and yielded kept the waiting thread runnable, so when another process
- * competed for the cores the scheduler ran the spinner instead of the neighbour it waited for
- * (2 threads 1.6-400x slower than one); a sleeping waiter gives its core to the neighbour and, as
- * it has used little CPU, is run again promptly once woken.
+ * A wait spins briefly (a neighbour that is running arrives within microseconds), then sleeps on a
+ * condition variable until a neighbour publishes: a waiter that stayed runnable would take the
+ * core from the very neighbour it waits for when other processes compete for the cores.
  *
  * Hand-over to one thread (sweep_sync_wait returning SWEEP_SYNC_SOLO): a thread that has slept
  * longer than SWEEP_SYNC_SOLO_NS in all over one frame sees its neighbours descheduled by other
