@@ -212,7 +212,7 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   if (db_open_regular(path, 0, 0, &fd, NULL, err) == DAYBAKE_OK) {
     st = db_exr_check_header(path, fd, max_samples, err);
     close(fd);
-    if (st != DAYBAKE_OK) return db_fail_prefix(err, "terrain: heightmap ");
+    if (st != DAYBAKE_OK) return db_fail_prefix(err, st, "terrain: heightmap ");
   } /* else the reader below reports why the file cannot be opened */
   st = terrain_gdal_should_read(path, band) ? terrain_gdal_read_band(path, band, max_samples, &img, err)
                                             : terrain_image_read_first_channel(path, max_samples, &img, err);
