@@ -94,6 +94,31 @@ typedef struct daybake_raster_geo {
 
 /* ---- Image sequence (OpenImageIO; TIFF through GDAL) ---- */
 
+/* One image written on its own (what `daybake shade` writes), outside any sink. */
+typedef struct daybake_image_attr {
+  const char *name;     /* e.g. "daybake:layer" */
+  const char *text;     /* a text attribute, or NULL for the number */
+  double number;        /* a float attribute when text is NULL */
+} daybake_image_attr;
+
+typedef struct daybake_image_write_options {
+  int bits;             /* PNG/TIFF 8 or 16 (unsigned, values in [0, 1] rounded); EXR 16 (half)
+                           or 32 (float, zip-compressed); 0 = 16 for PNG/TIFF, 32 for EXR */
+  const daybake_image_attr *attrs;
+  int nattrs;
+  const daybake_raster_geo *geo; /* NULL, or georeferencing (TIFF only) */
+} daybake_image_write_options;
+
+/* Writes width x height x channels (1, 3 or 4, interleaved) float samples to `path` as data (no
+ * colour transform), the format from its extension (.png, .tif/.tiff, .exr), creating missing
+ * parent folders: written to a temp file beside it and renamed, so `path` is the whole new image
+ * or untouched. opt NULL = defaults. */
+daybake_status daybake_image_write(const char *path, const float *pixels, int width, int height, int channels,
+                                   const daybake_image_write_options *opt, daybake_error *err);
+
+/* Writes `size` bytes to `path` the same way (temp file beside it, renamed): a report or a table. */
+daybake_status daybake_file_write(const char *path, const void *data, size_t size, daybake_error *err);
+
 typedef struct daybake_image_options {
   const char *dir;           /* output folder; the pattern is relative to it */
   const char *pattern;       /* printf pattern with one %d for the frame index, e.g.

@@ -4,6 +4,8 @@
 #ifndef DAYBAKE_ERROR_H
 #define DAYBAKE_ERROR_H
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -39,6 +41,17 @@ const char *daybake_status_name(daybake_status status);
 
 /* Library version, "MAJOR.MINOR.PATCH". */
 const char *daybake_version(void);
+
+/* The path of a file daybake ships ("presets/montblanc.ini", "presets/ocio/config.ocio"), in the
+ * first place that has it: $DAYBAKE_DATA_DIR, share/daybake beside the installed library or
+ * program, the source tree of a build-tree program. Returns 1 when found; else 0 with out holding
+ * the installed location (for a message). */
+int daybake_data_path(const char *relative, char *out, size_t size);
+
+/* A whole string in plain decimal notation, [+-]digits[.digits][e[+-]digits], as a finite double
+ * (no hex, inf, nan or surrounding space, which strtod alone accepts; any locale): how preset
+ * values are read. Returns 0 on success, -1 otherwise. */
+int daybake_parse_decimal(const char *text, double *out);
 
 #ifdef __cplusplus
 }

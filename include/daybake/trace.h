@@ -60,6 +60,11 @@ typedef struct daybake_trace_options {
                                 d^2 / (2 R_eff) over horizontal distance d; 0: flat Earth */
   int threads;               /* threads one call uses: 0 = OpenMP's default for the calling
                                 thread (omp_get_max_threads()), 1 = the calling thread alone */
+  const int *rows;           /* `reference` only: trace these rows (0-based, each in [0, height))
+                                and leave every other sample of the visibility buffer as it
+                                was, for accuracy checks of maps too large to trace whole (the
+                                bench); copied by daybake_tracer_create. NULL = every row */
+  int row_count;
 } daybake_trace_options;
 
 /* method SWEEPFAST (the default, chosen from the measured trade in the README), edge OPEN, hard
@@ -101,6 +106,20 @@ daybake_status daybake_slope(const daybake_heightmap *hm, daybake_normal_alg alg
  * angles in `directions` azimuths (0 means 16), cosine-weighted as for diffuse sky light. */
 daybake_status daybake_sky_view(const daybake_heightmap *hm, daybake_edge edge, int directions,
                                 float *svf, daybake_error *err);
+
+/* How `horizon` plans the precompute of daybake_tracer_prepare for these azimuths (degrees, grid
+ * space) on a width x height map, without doing it: for a report of the trade of
+ * horizon_tolerance_deg. */
+typedef struct daybake_horizon_plan {
+  int directions;            /* azimuths precomputed; 0 = per-frame horizons (see reason) */
+  int own_azimuths;          /* 1: the day's own azimuths (frames at them are exact); 0: evenly spaced */
+  double span_deg;           /* the arc the azimuths cover */
+  double step_deg;           /* mean spacing of the precomputed azimuths */
+  size_t bytes;              /* memory the precompute holds */
+  char reason[160];          /* why directions is 0; "" otherwise */
+} daybake_horizon_plan;
+void daybake_horizon_plan_make(const double *azimuths_deg, int count, double tolerance_deg, int width, int height,
+                               daybake_horizon_plan *plan);
 
 /* Bytes of working memory a method needs per frame for a width x height map (excluding the
  * heightmap and the output), for the README's memory table and bench's peak-memory column. */

@@ -1,6 +1,8 @@
 /* daybake bench --models: how much each optional model (refraction, curvature, sun disk,
  * atmosphere, sky-view factor) changes the lightmap of a scene at sunrise, noon and sunset, so a
- * user sees when a model matters. Runs on the Mont Blanc preset unless a preset is given. */
+ * user sees when a model matters. Each set of models is a frame context of the scene with the
+ * model keys set, so every frame is the one a bake with those keys renders. Runs on the Mont
+ * Blanc preset unless a preset is given. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime under -std=c11 */
 #include <math.h>
 #include <stdio.h>
@@ -10,67 +12,25 @@
 
 #include "cli/bench_models.h"
 #include "cli/commands.h"
-#include "core/internal.h"
 #include "daybake/daybake.h"
-#include "scene/bake_internal.h"
-#include "scene/lightmap.h"
 
 typedef struct model_case {
   const char *name;
   int refraction, curvature, soft, atmosphere, svf;
 } model_case;
 
+/* The baseline is the bare model: no refraction, flat Earth, point sun, white sun, constant sky. */
+static const model_case cases[] = {
+  {"none", 0, 0, 0, 0, 0},
+  {"refraction", 1, 0, 0, 0, 0}, {"curvature", 0, 1, 0, 0, 0}, {"sun disk (soft)", 0, 0, 1, 0, 0},
+  {"atmosphere", 0, 0, 0, 1, 0}, {"sky-view factor", 0, 0, 0, 0, 1},
+};
+enum { NCASES = sizeof cases / sizeof cases[0] };
+
 static double seconds(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-typedef struct lit_frame { float *lm, *vis; double seconds; } lit_frame;
-
-/* One frame of the scene with an explicit set of models; lm is RGB, vis the visibility. */
-static daybake_status render(const daybake_scene *sc, const daybake_heightmap *hm, const float *svf,
-                             const model_case *mc, double utc, double r_eff, lit_frame *out,
-                             daybake_error *err) {
-  daybake_site site;
-  scene_site(sc, &site);
-  site.refraction = mc->refraction;
-  daybake_sun_position pos;
-  daybake_status s = daybake_sun_position_at(&site, utc, &pos, err);
-  if (s != DAYBAKE_OK) return s;
-  size_t n = (size_t)hm->width * hm->height;
-  out->lm = db_alloc(n * 3, sizeof(float), err);
-  out->vis = db_calloc(n, sizeof(float), err);
-  float *slope = db_alloc(n, sizeof(float), err);
-  if (!out->lm || !out->vis || !slope) { free(slope); return DAYBAKE_E_NOMEM; }
-  double t0 = seconds();
-  daybake_trace_options to;
-  daybake_trace_options_default(&to);
-  to.method = sc->light.method;
-  to.edge = sc->terrain.edge;
-  to.soft = mc->soft;
-  to.earth_radius_eff_m = mc->curvature ? r_eff : 0;
-  daybake_tracer *t = NULL;
-  double az = db_wrap360(pos.azimuth_deg - sc->terrain.north_offset);
-  double el = pos.elevation_deg;
-  s = daybake_tracer_create(hm, &to, &t, err);
-  if (s == DAYBAKE_OK) s = daybake_tracer_shadow(t, az, el, out->vis, err);
-  if (s == DAYBAKE_OK && el > 0) s = daybake_slope(hm, sc->terrain.normals, sc->terrain.edge, az, el, slope, err);
-  else memset(slope, 0, n * sizeof(float));
-  daybake_tracer_destroy(t);
-  if (s == DAYBAKE_OK) {
-    lightmap_light light = {sc->light.ambient, {1, 1, 1}, {1, 1, 1}, 3};
-    double tr[3] = {1, 1, 1};
-    if (mc->atmosphere) daybake_sun_transmittance(pos.elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity, tr);
-    for (int k = 0; k < 3; k++) {
-      light.sun_rgb[k] = sc->light.sun_color[k] * tr[k];
-      light.shadow_rgb[k] = sc->light.shadow_color[k];
-    }
-    lightmap_compose(&light, out->vis, slope, mc->svf ? svf : NULL, hm->holes ? hm->h : NULL, n, 0, out->lm);
-  }
-  out->seconds = seconds() - t0;
-  free(slope);
-  return s;
 }
 
 static void usage(FILE *f) {
@@ -81,102 +41,125 @@ static void usage(FILE *f) {
         "shadow flips. Default preset: presets/montblanc.ini (the Mont Blanc DEM).\n", f);
 }
 
+/* The scene with exactly the models of `mc` switched on. */
+static daybake_status case_context(daybake_scene *sc, const model_case *mc, daybake_frame_context **ctx,
+                                   daybake_error *err) {
+  char set[5][64];
+  snprintf(set[0], sizeof set[0], "sun.refraction=%s", mc->refraction ? "true" : "false");
+  snprintf(set[1], sizeof set[1], "light.curvature=%s", mc->curvature ? "true" : "false");
+  snprintf(set[2], sizeof set[2], "light.soft=%s", mc->soft ? "true" : "false");
+  snprintf(set[3], sizeof set[3], "light.atmosphere=%s", mc->atmosphere ? "true" : "false");
+  snprintf(set[4], sizeof set[4], "light.sky=%s", mc->svf ? "svf" : "constant");
+  daybake_status s = DAYBAKE_OK;
+  for (int i = 0; i < 5 && s == DAYBAKE_OK; i++) s = daybake_scene_set(sc, set[i], err);
+  return s == DAYBAKE_OK ? daybake_frame_context_create(sc, NULL, ctx, err) : s;
+}
+
+typedef struct lit_frame { float *lm, *vis; int channels; } lit_frame;
+
+/* One frame of a context at `utc` (its own refraction model places the sun). */
+static daybake_status render_at(const daybake_frame_context *ctx, double utc, lit_frame *out, daybake_error *err) {
+  size_t n = (size_t)daybake_frame_context_width(ctx) * (size_t)daybake_frame_context_height(ctx);
+  out->channels = daybake_frame_context_channels(ctx);
+  out->lm = malloc(n * (size_t)out->channels * sizeof(float));
+  out->vis = calloc(n, sizeof(float)); /* stays 0 when the sun is down */
+  if (!out->lm || !out->vis) { snprintf(err->message, sizeof err->message, "out of memory"); return DAYBAKE_E_NOMEM; }
+  daybake_sun_position pos;
+  daybake_status s = daybake_frame_context_sun_at(ctx, utc, &pos, err);
+  daybake_frame_buffers buf = {out->lm, out->vis, NULL};
+  return s == DAYBAKE_OK ? daybake_frame_render(ctx, &pos, &buf, NULL, err) : s;
+}
+
+/* Mean |dL| over the samples and channels (a grey frame counts as equal channels), and the % of
+ * samples whose shadow flips. */
+static void frame_diff(const lit_frame *a, const lit_frame *b, size_t n, double *mad, double *pct) {
+  double sum = 0;
+  size_t flips = 0;
+  for (size_t i = 0; i < n; i++) {
+    for (int k = 0; k < 3; k++) {
+      double va = a->lm[i * a->channels + (a->channels == 3 ? k : 0)];
+      double vb = b->lm[i * b->channels + (b->channels == 3 ? k : 0)];
+      sum += fabs(va - vb);
+    }
+    flips += (a->vis[i] > 0.5f) != (b->vis[i] > 0.5f);
+  }
+  *mad = sum / (3.0 * n);
+  *pct = 100.0 * flips / n;
+}
+
+/* Preset, overrides, --markdown; 0, or the exit code (help: -1 for 0). */
+static int models_parse(int argc, char **argv, daybake_scene *sc, const char **preset, int *markdown, char *def,
+                        size_t def_size) {
+  daybake_error err = {0};
+  *preset = NULL;
+  *markdown = 0;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--models")) continue;
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { usage(stdout); return -1; }
+    if (!strcmp(argv[i], "--markdown")) { *markdown = 1; continue; }
+    if (!strcmp(argv[i], "--set") && i + 1 < argc) { i++; continue; }
+    if (argv[i][0] == '-') { cli_error("bench --models: unknown option '%s'", argv[i]); return 2; }
+    *preset = argv[i];
+  }
+  if (!*preset) {
+    daybake_data_path("presets/montblanc.ini", def, def_size);
+    *preset = def;
+  }
+  daybake_status s = daybake_scene_load(sc, *preset, &err);
+  for (int i = 1; s == DAYBAKE_OK && i < argc; i++)
+    if (!strcmp(argv[i], "--set") && i + 1 < argc) s = daybake_scene_set(sc, argv[++i], &err);
+  if (s != DAYBAKE_OK) { cli_error("%s", err.message); return 2; }
+  return 0;
+}
+
 int bench_models(int argc, char **argv) {
-  const char *preset = NULL;
-  int markdown = 0;
   daybake_error err = {0};
   daybake_scene *sc = malloc(sizeof *sc);
   if (!sc) { cli_error("out of memory"); return 1; }
-  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-  int nsets = 0;
-  for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--models")) continue;
-    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) { usage(stdout); free(sc); free(sets); return 0; }
-    if (!strcmp(argv[i], "--markdown")) { markdown = 1; continue; }
-    if (!strcmp(argv[i], "--set") && i + 1 < argc) { sets[nsets++] = argv[++i]; continue; }
-    if (argv[i][0] == '-') { cli_error("bench --models: unknown option '%s'", argv[i]); free(sc); free(sets); return 2; }
-    preset = argv[i];
-  }
+  const char *preset;
   char def[4096];
-  if (!preset) {
-    db_data_path("presets/montblanc.ini", def, sizeof def);
-    preset = def;
-  }
-  daybake_status s = daybake_scene_load(sc, preset, &err);
-  for (int i = 0; s == DAYBAKE_OK && i < nsets; i++) s = daybake_scene_set(sc, sets[i], &err);
-  free(sets);
-  if (s == DAYBAKE_OK && sc->sun.mode != DAYBAKE_SUN_ASTRONOMICAL)
-    s = db_fail(&err, DAYBAKE_E_INVALID, "%s: bench --models needs an astronomical sun", preset);
-  if (s != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 2; }
+  int markdown, rc = models_parse(argc, argv, sc, &preset, &markdown, def, sizeof def);
+  if (rc) { free(sc); return rc < 0 ? 0 : rc; }
 
-  daybake_heightmap hm = {0};
-  scene_geo geo;
-  s = scene_resolve_georef(sc, sc, &geo, NULL, NULL, &err);
-  scene_geo_free(&geo);
-  if (s != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 2; }
-  if ((s = scene_load_terrain(sc, 0, &hm, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); return 1; }
-  daybake_site site;
-  scene_site(sc, &site);
-  daybake_date date;
-  daybake_timezone tz;
+  daybake_frame_context *ctx[NCASES] = {NULL};
+  double setup_s[NCASES];
+  daybake_status s = DAYBAKE_OK;
+  for (int c = 0; c < NCASES && s == DAYBAKE_OK; c++) {
+    double t0 = seconds();
+    s = case_context(sc, &cases[c], &ctx[c], &err);
+    setup_s[c] = seconds() - t0;
+  }
   daybake_sun_day day;
-  if ((s = daybake_date_parse(sc->sun.date, &date, &err)) != DAYBAKE_OK ||
-      (s = daybake_timezone_parse(sc->sun.timezone, &tz, &err)) != DAYBAKE_OK ||
-      (s = daybake_sun_day_events(&site, &tz, date, &day, &err)) != DAYBAKE_OK) {
-    cli_error("%s", err.message);
-    daybake_heightmap_free(&hm);
-    free(sc);
-    return 2;
+  if (s == DAYBAKE_OK) s = daybake_frame_context_day_events(ctx[0], &day, &err);
+  if (s == DAYBAKE_OK && day.kind != DAYBAKE_DAY_NORMAL) {
+    snprintf(err.message, sizeof err.message, "no sunrise and sunset on that date (polar day or night)");
+    s = DAYBAKE_E_INVALID;
   }
-  if (day.kind != DAYBAKE_DAY_NORMAL) {
-    cli_error("%s: no sunrise and sunset on %s (polar day or night)", preset, sc->sun.date);
-    daybake_heightmap_free(&hm);
-    free(sc);
-    return 2;
+  if (s != DAYBAKE_OK) {
+    cli_error("%s: %s", preset, err.message);
+    rc = s == DAYBAKE_E_INVALID || s == DAYBAKE_E_FORMAT ? 2 : 1;
+    goto done;
   }
-  size_t n = (size_t)hm.width * hm.height;
-  float *svf = db_alloc(n, sizeof(float), &err);
-  double t0 = seconds();
-  if (!svf || (s = daybake_sky_view(&hm, sc->terrain.edge, 0, svf, &err)) != DAYBAKE_OK) {
-    cli_error("%s", err.message);
-    free(svf);
-    daybake_heightmap_free(&hm);
-    free(sc);
-    return 1;
-  }
-  double svf_s = seconds() - t0;
-  double r_eff = 6371008.8 / (1.0 - sc->light.refraction_coefficient);
-
-  /* The baseline is the bare model: no refraction, flat Earth, point sun, white sun, constant sky. */
-  const model_case base = {"none", 0, 0, 0, 0, 0};
-  const model_case cases[] = {
-    {"refraction", 1, 0, 0, 0, 0}, {"curvature", 0, 1, 0, 0, 0}, {"sun disk (soft)", 0, 0, 1, 0, 0},
-    {"atmosphere", 0, 0, 0, 1, 0}, {"sky-view factor", 0, 0, 0, 0, 1},
-  };
   const struct { const char *name; double utc; } when[] = {
     {"sunrise+30min", day.sunrise_utc + 1800}, {"noon", day.transit_utc}, {"sunset-30min", day.sunset_utc - 1800},
   };
-  printf("%s: %s, %d x %d samples, %s; sky-view factor computed once in %.2f s\n",
-         markdown ? "Model effects" : "daybake bench --models", preset, hm.width, hm.height, sc->sun.date, svf_s);
+  const int W = daybake_frame_context_width(ctx[0]), H = daybake_frame_context_height(ctx[0]);
+  const size_t n = (size_t)W * (size_t)H;
+  printf("%s: %s, %d x %d samples; set-up with the sky-view factor %.2f s, without %.2f s\n",
+         markdown ? "Model effects" : "daybake bench --models", preset, W, H, setup_s[NCASES - 1], setup_s[0]);
   if (markdown) printf("\n| model | time | mean abs lightmap difference | shadow flips (%% of samples) |\n|---|---|---|---|\n");
   else printf("%-18s %-14s %12s %14s\n", "model", "time", "mean|dL|", "shadow flips %");
-  int rc = 0;
   for (size_t w = 0; w < sizeof when / sizeof when[0] && !rc; w++) {
     lit_frame b = {0};
-    if ((s = render(sc, &hm, svf, &base, when[w].utc, r_eff, &b, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); rc = 1; }
-    for (size_t c = 0; c < sizeof cases / sizeof cases[0] && !rc; c++) {
+    if (render_at(ctx[0], when[w].utc, &b, &err) != DAYBAKE_OK) { cli_error("%s", err.message); rc = 1; }
+    for (int c = 1; c < NCASES && !rc; c++) {
       lit_frame m = {0};
-      if ((s = render(sc, &hm, svf, &cases[c], when[w].utc, r_eff, &m, &err)) != DAYBAKE_OK) {
+      if (render_at(ctx[c], when[w].utc, &m, &err) != DAYBAKE_OK) {
         cli_error("%s", err.message);
         rc = 1;
       } else {
-        double sum = 0;
-        size_t flips = 0;
-        for (size_t i = 0; i < n; i++) {
-          for (int k = 0; k < 3; k++) sum += fabs((double)m.lm[i * 3 + k] - b.lm[i * 3 + k]);
-          flips += (m.vis[i] > 0.5f) != (b.vis[i] > 0.5f);
-        }
-        double mad = sum / (3.0 * n), pct = 100.0 * flips / n;
+        double mad, pct;
+        frame_diff(&m, &b, n, &mad, &pct);
         if (markdown) printf("| %s | %s | %.5f | %.3f |\n", cases[c].name, when[w].name, mad, pct);
         else printf("%-18s %-14s %12.5f %14.3f\n", cases[c].name, when[w].name, mad, pct);
       }
@@ -186,8 +169,8 @@ int bench_models(int argc, char **argv) {
     free(b.lm);
     free(b.vis);
   }
-  free(svf);
-  daybake_heightmap_free(&hm);
+done:
+  for (int c = 0; c < NCASES; c++) daybake_frame_context_free(ctx[c]);
   free(sc);
   return rc;
 }

@@ -1,22 +1,16 @@
 /* daybake shade: one frame for one sun direction, written as an image — the entry point scripts
- * and tests use. Values are written as data (no colour transform), so a script reads numbers. */
+ * and tests use. The options become a scene and the frame is rendered through the library's frame
+ * path, as a bake renders it. Values are written as data (no colour transform), so a script reads
+ * numbers. */
 #define _POSIX_C_SOURCE 200809L /* POSIX calls (strtok_r, clock_gettime, isatty) under -std=c11 */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "cli/commands.h"
-#include "core/internal.h"
 #include "daybake/daybake.h"
-#include "encode/oiio_image.h"
-#include "encode/quantize.h"
-#include "scene/bake_internal.h"
-#include "scene/lightmap.h"
 
 static void shade_usage(FILE *f) {
   fputs("usage: daybake shade (--heightmap FILE [--cell-size M] | --size N [--seed S] [--cell-size M])\n"
@@ -60,192 +54,182 @@ static int ext_is(const char *path, const char *ext) {
 
 static void shade_notice(void *user, const char *text) {
   (void)user;
-  fprintf(stderr, "daybake: %s\n", text);
+  /* What the heightmap file gave and its caveats; the models are fixed by the options. */
+  if (strstr(text, "heightmap '")) fprintf(stderr, "daybake: %s\n", text);
 }
 
-/* A heightmap file goes through a scene, so shade takes the file's georeferencing exactly as a
- * bake does (the options given count as set keys). */
-static daybake_status shade_load_file(const char *path, int band, double cell, double cell_y, double scale, int has_offset,
-                                      double offset, int has_nodata, double nodata, int hole, daybake_edge edge,
-                                      daybake_heightmap *hm, scene_geo *geo, daybake_error *err) {
-  daybake_scene *sc = db_alloc(1, sizeof *sc, err);
-  if (!sc) return DAYBAKE_E_NOMEM;
+typedef struct shade_args {
+  const char *heightmap, *out, *layer;
+  double cell, cell_y, scale, offset, az, el, ambient, nodata;
+  int size, has_nodata, hole, soft, curvature, bits, threads, band, has_offset;
+  unsigned long long seed;
+  daybake_method method;
+  daybake_edge edge;
+  daybake_normal_alg normals;
+} shade_args;
+
+/* One option with its value; 1 when the value is bad, -1 when the option is unknown. */
+static int shade_option(shade_args *a, const char *opt, const char *v) {
+  if (!strcmp(opt, "--heightmap")) a->heightmap = v;
+  else if (!strcmp(opt, "--out")) a->out = v;
+  else if (!strcmp(opt, "--layer")) {
+    a->layer = v;
+    return strcmp(v, "shadow") && strcmp(v, "slope") && strcmp(v, "lightmap");
+  }
+  else if (!strcmp(opt, "--cell-size")) return cli_parse_double(v, &a->cell) || !(a->cell > 0);
+  else if (!strcmp(opt, "--cell-size-y")) return cli_parse_double(v, &a->cell_y) || !(a->cell_y > 0);
+  else if (!strcmp(opt, "--height-scale")) return cli_parse_double(v, &a->scale) || a->scale == 0;
+  else if (!strcmp(opt, "--height-offset")) { a->has_offset = 1; return cli_parse_double(v, &a->offset) != 0; }
+  else if (!strcmp(opt, "--band")) return cli_parse_int(v, &a->band) || a->band < 1 || a->band > 65535;
+  else if (!strcmp(opt, "--nodata")) { a->has_nodata = 1; return cli_parse_double(v, &a->nodata) != 0; }
+  else if (!strcmp(opt, "--nodata-mode")) { a->hole = !strcmp(v, "hole"); return !a->hole && strcmp(v, "fill"); }
+  else if (!strcmp(opt, "--azimuth")) return cli_parse_double(v, &a->az) != 0;
+  else if (!strcmp(opt, "--elevation")) return cli_parse_double(v, &a->el) || a->el < -90 || a->el > 90;
+  else if (!strcmp(opt, "--ambient")) return cli_parse_double(v, &a->ambient) || a->ambient < 0 || a->ambient > 1;
+  else if (!strcmp(opt, "--size")) return cli_parse_int(v, &a->size) || a->size < 1;
+  else if (!strcmp(opt, "--seed")) { char *end; a->seed = strtoull(v, &end, 10); return !*v || *end; }
+  else if (!strcmp(opt, "--bits")) return cli_parse_int(v, &a->bits) || (a->bits != 8 && a->bits != 16 && a->bits != 32);
+  else if (!strcmp(opt, "--threads")) return cli_parse_int(v, &a->threads) || a->threads < 1;
+  else if (!strcmp(opt, "--method")) return daybake_method_parse(v, &a->method) != 0;
+  else if (!strcmp(opt, "--edge")) return daybake_edge_parse(v, &a->edge) != 0;
+  else if (!strcmp(opt, "--normals")) {
+    if (!strcmp(v, "horn")) a->normals = DAYBAKE_NORMAL_HORN;
+    else return strcmp(v, "central") != 0;
+  } else return -1;
+  return 0;
+}
+
+/* The options in argv, checked against each other; 0, or the exit code (help: -1 for 0). */
+static int shade_parse(int argc, char **argv, shade_args *a) {
+  *a = (shade_args){.layer = "lightmap", .scale = NAN, .az = NAN, .el = NAN, .ambient = 0.2, .band = 1, .seed = 1,
+                    .method = DAYBAKE_METHOD_SWEEPFAST, .edge = DAYBAKE_EDGE_OPEN, .normals = DAYBAKE_NORMAL_CENTRAL};
+  for (int i = 1; i < argc; i++) {
+    const char *opt = argv[i];
+    if (!strcmp(opt, "--help") || !strcmp(opt, "-h")) { shade_usage(stdout); return -1; }
+    if (!strcmp(opt, "--soft")) { a->soft = 1; continue; }
+    if (!strcmp(opt, "--curvature")) { a->curvature = 1; continue; }
+    if (opt[0] != '-' || i + 1 >= argc) {
+      cli_error("shade: %s '%s' (try daybake shade --help)", opt[0] == '-' ? "missing value for" : "unexpected argument", opt);
+      return 2;
+    }
+    const char *v = argv[++i];
+    int bad = shade_option(a, opt, v);
+    if (bad < 0) { cli_error("shade: unknown option '%s' (try daybake shade --help)", opt); return 2; }
+    if (bad) { cli_error("shade: %s: invalid value '%s'", opt, v); return 2; }
+  }
+  if (!a->out) { cli_error("shade: --out FILE is required"); return 2; }
+  if (!a->heightmap && a->size == 0) { cli_error("shade: give --heightmap FILE (with --cell-size) or --size N"); return 2; }
+  if (a->heightmap && a->size) { cli_error("shade: give --heightmap or --size, not both"); return 2; }
+  if (isnan(a->az) || isnan(a->el)) { cli_error("shade: --azimuth and --elevation are required"); return 2; }
+  int exr = ext_is(a->out, ".exr");
+  if (!exr && !ext_is(a->out, ".png") && !ext_is(a->out, ".tif") && !ext_is(a->out, ".tiff")) {
+    cli_error("shade: --out %s: the extension must be .png, .tif, .tiff or .exr", a->out);
+    return 2;
+  }
+  int shadow_layer = !strcmp(a->layer, "shadow");
+  if (!a->bits) a->bits = exr ? (shadow_layer ? 16 : 32) : (shadow_layer ? 8 : 16);
+  if (exr ? (a->bits == 8) : (a->bits == 32)) { cli_error("shade: --bits %d is not available for %s", a->bits, a->out); return 2; }
+  return 0;
+}
+
+/* The options as a scene: the terrain as a bake reads it (a heightmap file's georeferencing for
+ * the options not given), the models fixed by the options, white light. */
+static daybake_status shade_scene(const shade_args *a, daybake_scene *sc, daybake_error *err) {
   daybake_scene_init(sc);
   char set[DAYBAKE_PATH_MAX + 64];
   daybake_status s = DAYBAKE_OK;
 #define SET(...) do { if (s == DAYBAKE_OK) { snprintf(set, sizeof set, __VA_ARGS__); s = daybake_scene_set(sc, set, err); } } while (0)
-  SET("terrain.heightmap=%s", path);
-  SET("terrain.band=%d", band);
+  if (a->heightmap) {
+    SET("terrain.heightmap=%s", a->heightmap);
+    SET("terrain.band=%d", a->band);
+    if (!isnan(a->scale)) SET("terrain.height_scale=%.17g", a->scale);
+  } else {
+    SET("terrain.size=%d", a->size);
+    SET("terrain.seed=%llu", a->seed);
+    SET("terrain.height_scale=%.17g", isnan(a->scale) ? 1000.0 : a->scale);
+  }
+  if (a->cell > 0) SET("terrain.cell_size=%.17g", a->cell);
+  if (a->cell_y > 0) SET("terrain.cell_size_y=%.17g", a->cell_y);
+  if (a->has_offset) SET("terrain.height_offset=%.17g", a->offset);
+  if (a->has_nodata) SET("terrain.nodata=%.17g", a->nodata);
+  SET("terrain.nodata_mode=%s", a->hole ? "hole" : "fill");
+  SET("terrain.edge=%s", daybake_edge_name(a->edge));
+  SET("terrain.normals=%s", a->normals == DAYBAKE_NORMAL_HORN ? "horn" : "central");
   /* shade's azimuth is on the grid already, and it has no place */
   SET("terrain.north_offset=0");
   SET("sun.latitude=0");
   SET("sun.longitude=0");
-  SET("terrain.edge=%s", daybake_edge_name(edge));
-  SET("terrain.nodata_mode=%s", hole ? "hole" : "fill");
-  if (cell > 0) SET("terrain.cell_size=%.17g", cell);
-  if (cell_y > 0) SET("terrain.cell_size_y=%.17g", cell_y);
-  if (!isnan(scale)) SET("terrain.height_scale=%.17g", scale);
-  if (has_offset) SET("terrain.height_offset=%.17g", offset);
-  if (has_nodata) SET("terrain.nodata=%.17g", nodata);
+  SET("light.method=%s", daybake_method_name(a->method));
+  SET("light.soft=%s", a->soft ? "true" : "false");
+  SET("light.curvature=%s", a->curvature ? "true" : "false");
+  SET("light.atmosphere=false");
+  SET("light.sky=constant");
+  SET("light.sun_color=1,1,1");
+  SET("light.shadow_color=1,1,1");
+  SET("light.ambient=%.17g", a->ambient);
 #undef SET
-  if (s == DAYBAKE_OK) s = scene_resolve_georef(sc, sc, geo, shade_notice, NULL, err);
-  if (s == DAYBAKE_OK) s = scene_load_terrain(sc, 0, hm, err);
-  if (s != DAYBAKE_OK && !strncmp(err->message, "terrain.cell_size:", 18))
-    db_fail_prefix(err, "shade: --cell-size M is required: ");
-  free(sc);
   return s;
 }
 
-int cmd_shade(int argc, char **argv) {
-  const char *heightmap = NULL, *out = NULL, *layer = "lightmap";
-  double cell = 0, cell_y = 0, scale = NAN, offset = 0, az = NAN, el = NAN, ambient = 0.2, nodata = 0;
-  int size = 0, has_nodata = 0, hole = 0, soft = 0, curvature = 0, bits = 0, threads = 0, band = 1, has_offset = 0;
-  unsigned long long seed = 1;
-  daybake_method method = DAYBAKE_METHOD_SWEEPFAST;
-  daybake_edge edge = DAYBAKE_EDGE_OPEN;
-  daybake_normal_alg normals = DAYBAKE_NORMAL_CENTRAL;
-
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) { shade_usage(stdout); return 0; }
-    if (!strcmp(a, "--soft")) { soft = 1; continue; }
-    if (!strcmp(a, "--curvature")) { curvature = 1; continue; }
-    if (a[0] != '-' || i + 1 >= argc) {
-      cli_error("shade: %s '%s' (try daybake shade --help)", a[0] == '-' ? "missing value for" : "unexpected argument", a);
-      return 2;
+/* The frame for the options' sun: visibility, slope term and lightmap, each n floats. */
+static daybake_status shade_render(const shade_args *a, daybake_frame_context **ctx, float **layers,
+                                   daybake_error *err) {
+  daybake_scene *sc = malloc(sizeof *sc);
+  if (!sc) { snprintf(err->message, sizeof err->message, "shade: out of memory"); return DAYBAKE_E_NOMEM; }
+  daybake_status s = shade_scene(a, sc, err);
+  daybake_frame_options fo;
+  daybake_frame_options_default(&fo);
+  fo.threads = a->threads;
+  fo.notice = shade_notice;
+  if (s == DAYBAKE_OK) s = daybake_frame_context_create(sc, &fo, ctx, err);
+  free(sc);
+  if (s != DAYBAKE_OK) {
+    if (!strncmp(err->message, "terrain.cell_size:", 18)) {
+      char m[sizeof err->message + 64];
+      snprintf(m, sizeof m, "shade: --cell-size M is required: %s", err->message);
+      snprintf(err->message, sizeof err->message, "%.*s", (int)sizeof err->message - 1, m);
     }
-    const char *v = argv[++i];
-    int bad = 0;
-    if (!strcmp(a, "--heightmap")) heightmap = v;
-    else if (!strcmp(a, "--out")) out = v;
-    else if (!strcmp(a, "--layer")) {
-      layer = v;
-      bad = strcmp(v, "shadow") && strcmp(v, "slope") && strcmp(v, "lightmap");
-    }
-    else if (!strcmp(a, "--cell-size")) bad = cli_parse_double(v, &cell) || !(cell > 0);
-    else if (!strcmp(a, "--cell-size-y")) bad = cli_parse_double(v, &cell_y) || !(cell_y > 0);
-    else if (!strcmp(a, "--height-scale")) bad = cli_parse_double(v, &scale) || scale == 0;
-    else if (!strcmp(a, "--height-offset")) { bad = cli_parse_double(v, &offset); has_offset = 1; }
-    else if (!strcmp(a, "--band")) bad = cli_parse_int(v, &band) || band < 1 || band > 65535;
-    else if (!strcmp(a, "--nodata")) { bad = cli_parse_double(v, &nodata); has_nodata = 1; }
-    else if (!strcmp(a, "--nodata-mode")) { hole = !strcmp(v, "hole"); bad = !hole && strcmp(v, "fill"); }
-    else if (!strcmp(a, "--azimuth")) bad = cli_parse_double(v, &az);
-    else if (!strcmp(a, "--elevation")) bad = cli_parse_double(v, &el) || el < -90 || el > 90;
-    else if (!strcmp(a, "--ambient")) bad = cli_parse_double(v, &ambient) || ambient < 0 || ambient > 1;
-    else if (!strcmp(a, "--size")) bad = cli_parse_int(v, &size) || size < 1;
-    else if (!strcmp(a, "--seed")) { char *end; seed = strtoull(v, &end, 10); bad = !*v || *end; }
-    else if (!strcmp(a, "--bits")) bad = cli_parse_int(v, &bits) || (bits != 8 && bits != 16 && bits != 32);
-    else if (!strcmp(a, "--threads")) bad = cli_parse_int(v, &threads) || threads < 1;
-    else if (!strcmp(a, "--method")) bad = daybake_method_parse(v, &method) != 0;
-    else if (!strcmp(a, "--edge")) bad = daybake_edge_parse(v, &edge) != 0;
-    else if (!strcmp(a, "--normals")) {
-      if (!strcmp(v, "horn")) normals = DAYBAKE_NORMAL_HORN;
-      else bad = strcmp(v, "central") != 0;
-    } else { cli_error("shade: unknown option '%s' (try daybake shade --help)", a); return 2; }
-    if (bad) { cli_error("shade: %s: invalid value '%s'", a, v); return 2; }
+    return s;
   }
-  if (!out) { cli_error("shade: --out FILE is required"); return 2; }
-  if (!heightmap && size == 0) { cli_error("shade: give --heightmap FILE (with --cell-size) or --size N"); return 2; }
-  if (heightmap && size) { cli_error("shade: give --heightmap or --size, not both"); return 2; }
-  if (isnan(az) || isnan(el)) { cli_error("shade: --azimuth and --elevation are required"); return 2; }
-  int exr = ext_is(out, ".exr");
-  if (!exr && !ext_is(out, ".png") && !ext_is(out, ".tif") && !ext_is(out, ".tiff")) {
-    cli_error("shade: --out %s: the extension must be .png, .tif, .tiff or .exr", out);
-    return 2;
-  }
-  int shadow_layer = !strcmp(layer, "shadow"), slope_layer = !strcmp(layer, "slope");
-  if (!bits) bits = exr ? (shadow_layer ? 16 : 32) : (shadow_layer ? 8 : 16);
-  if (exr ? (bits == 8) : (bits == 32)) { cli_error("shade: --bits %d is not available for %s", bits, out); return 2; }
-#ifdef _OPENMP
-  if (threads > 0) omp_set_num_threads(threads);
-#endif
-
-  daybake_error err = {0};
-  daybake_terrain_options to;
-  daybake_terrain_options_default(&to);
-  to.cell_size = cell > 0 ? cell : (heightmap ? 0 : 30);
-  to.cell_size_y = cell_y;
-  to.height_scale = isnan(scale) ? (heightmap ? 1 : 1000) : scale;
-  to.height_offset = offset;
-  to.has_nodata = has_nodata;
-  to.nodata = nodata;
-  to.nodata_mode = hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
-  to.periodic = edge == DAYBAKE_EDGE_WRAP; /* generated terrain tiles when the surface repeats */
-  daybake_heightmap hm = {0};
-  scene_geo geo = {0};
-  daybake_raster_geo out_geo;
-  const daybake_raster_geo *geo_out = NULL;
-  daybake_status s = heightmap ? shade_load_file(heightmap, band, cell, cell_y, scale, has_offset, offset, has_nodata, nodata,
-                                                 hole, edge, &hm, &geo, &err)
-                               : daybake_heightmap_generate(size, size, seed, &to, &hm, &err);
-  if (s != DAYBAKE_OK) { cli_error("%s", err.message); scene_geo_free(&geo); return 2; }
-  if (heightmap) geo_out = scene_raster_geo(&geo, &hm, hole, &out_geo);
-
-  size_t n = (size_t)hm.width * (size_t)hm.height;
-  float *vis = db_alloc(n, sizeof(float), &err);
-  float *img = db_alloc(n, sizeof(float), &err);
-  void *stored = db_alloc(n, 4, &err);
-  daybake_tracer *tracer = NULL;
-  if (!vis || !img || !stored) { cli_error("%s", err.message); s = DAYBAKE_E_NOMEM; goto done; }
-
-  daybake_trace_options topt;
-  daybake_trace_options_default(&topt);
-  topt.method = method;
-  topt.edge = edge;
-  topt.soft = soft;
-  if (curvature) topt.earth_radius_eff_m = 6371008.8 / (1.0 - 0.13);
-  if (!slope_layer) {
-    if ((s = daybake_tracer_create(&hm, &topt, &tracer, &err)) != DAYBAKE_OK ||
-        (s = daybake_tracer_shadow(tracer, az, el, vis, &err)) != DAYBAKE_OK) {
-      cli_error("%s", err.message);
-      goto done;
+  /* The slope term is kept only when it is the layer written (a grey lightmap is composed over it). */
+  size_t n = (size_t)daybake_frame_context_width(*ctx) * (size_t)daybake_frame_context_height(*ctx);
+  for (int k = 0; k < 3; k++)
+    if ((k != 1 || !strcmp(a->layer, "slope")) && !(layers[k] = calloc(n, sizeof(float)))) {
+      snprintf(err->message, sizeof err->message, "shade: out of memory for a frame of %zu samples", n);
+      return DAYBAKE_E_NOMEM;
     }
-  }
-  if (shadow_layer) {
-    memcpy(img, vis, n * sizeof(float));
-  } else {
-    if (el > 0) {
-      if ((s = daybake_slope(&hm, normals, edge, az, el, img, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); goto done; }
-    } else {
-      memset(img, 0, n * sizeof(float));
-    }
-    if (!slope_layer) {
-      lightmap_light light = {ambient, {1, 1, 1}, {1, 1, 1}, 1};
-      lightmap_compose(&light, vis, img, NULL, hm.holes ? hm.h : NULL, n, 0, img);
-    }
-  }
+  daybake_sun_position sun = {.azimuth_deg = a->az, .elevation_deg = a->el, .zenith_deg = 90 - a->el,
+                              .elevation_true_deg = a->el};
+  daybake_frame_buffers buf = {layers[2], layers[0], layers[1]};
+  return daybake_frame_render(*ctx, &sun, &buf, NULL, err); /* at night visibility and slope stay 0 */
+}
 
-  db_image im = {0};
-  im.width = hm.width;
-  im.height = hm.height;
-  im.channels = 1;
-  if (bits == 8) { db_quantize_u8(img, n, stored); im.type = DB_PIXEL_U8; }
-  else if (bits == 16 && !exr) { db_quantize_u16(img, n, stored); im.type = DB_PIXEL_U16; }
-  else if (bits == 16) { db_quantize_half(img, n, stored); im.type = DB_PIXEL_HALF; }
-  else { memcpy(stored, img, n * sizeof(float)); im.type = DB_PIXEL_FLOAT; }
-  im.pixels = stored;
-  char azs[32], els[32];
-  snprintf(azs, sizeof azs, "%.6f", az);
-  snprintf(els, sizeof els, "%.6f", el);
-  db_image_attr attrs[4] = {
-    {"daybake:layer", DB_ATTR_TEXT, layer, 0, 0},
-    {"daybake:method", DB_ATTR_TEXT, daybake_method_name(method), 0, 0},
-    {"daybake:sun_azimuth", DB_ATTR_FLOAT, NULL, 0, az},
-    {"daybake:sun_elevation", DB_ATTR_FLOAT, NULL, 0, el},
+static daybake_status shade_write(const shade_args *a, const daybake_frame_context *ctx, float *const *layers,
+                                  daybake_error *err) {
+  int which = !strcmp(a->layer, "shadow") ? 0 : !strcmp(a->layer, "slope") ? 1 : 2;
+  daybake_image_attr attrs[4] = {
+    {"daybake:layer", a->layer, 0},
+    {"daybake:method", daybake_method_name(a->method), 0},
+    {"daybake:sun_azimuth", NULL, a->az},
+    {"daybake:sun_elevation", NULL, a->el},
   };
-  im.attrs = attrs;
-  im.nattrs = 4;
-  im.geo = geo_out;
-  if ((s = db_mkdir_parents(out, &err)) != DAYBAKE_OK) { cli_error("%s", err.message); goto done; }
-  s = db_image_write_atomic(out, &im, 1, exr ? "zip" : NULL, NULL, NULL, &err);
-  if (s != DAYBAKE_OK) cli_error("%s", err.message);
+  daybake_raster_geo geo;
+  daybake_image_write_options wo = {a->bits, attrs, 4, a->heightmap ? daybake_frame_context_geo(ctx, &geo) : NULL};
+  return daybake_image_write(a->out, layers[which], daybake_frame_context_width(ctx), daybake_frame_context_height(ctx),
+                             1, &wo, err);
+}
 
-done:
-  scene_geo_free(&geo);
-  daybake_tracer_destroy(tracer);
-  daybake_heightmap_free(&hm);
-  free(vis);
-  free(img);
-  free(stored);
+int cmd_shade(int argc, char **argv) {
+  shade_args a;
+  int rc = shade_parse(argc, argv, &a);
+  if (rc) return rc < 0 ? 0 : rc;
+  daybake_error err = {0};
+  daybake_frame_context *ctx = NULL;
+  float *layers[3] = {NULL, NULL, NULL}; /* visibility, slope, lightmap */
+  daybake_status s = shade_render(&a, &ctx, layers, &err);
+  if (s == DAYBAKE_OK) s = shade_write(&a, ctx, layers, &err);
+  if (s != DAYBAKE_OK) cli_error("%s", err.message);
+  daybake_frame_context_free(ctx);
+  for (int k = 0; k < 3; k++) free(layers[k]);
   return s == DAYBAKE_OK ? 0 : (s == DAYBAKE_E_INVALID || s == DAYBAKE_E_FORMAT ? 2 : 1);
 }

@@ -8,7 +8,6 @@
 #include <string.h>
 
 #include "cli/commands.h"
-#include "core/internal.h"
 #include "daybake/error.h"
 
 void cli_error(const char *fmt, ...) {
@@ -20,7 +19,7 @@ void cli_error(const char *fmt, ...) {
   va_end(ap);
 }
 
-int cli_parse_double(const char *text, double *out) { return text ? db_parse_decimal(text, out) : -1; }
+int cli_parse_double(const char *text, double *out) { return daybake_parse_decimal(text, out); }
 
 int cli_parse_int(const char *text, int *out) {
   if (!text || !*text) return -1;

@@ -71,3 +71,8 @@ int db_data_path(const char *relative, char *out, size_t size) {
   if (dir[0]) snprintf(out, size, "%s/%s/%s", dir, DAYBAKE_LIBDIR_TO_DATADIR, relative);
   return 0;
 }
+
+int daybake_data_path(const char *relative, char *out, size_t size) {
+  if (!relative || !out || size == 0) return 0;
+  return db_data_path(relative, out, size);
+}

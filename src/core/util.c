@@ -205,3 +205,5 @@ int db_parse_decimal(const char *s, double *out) {
   *out = d;
   return 0;
 }
+
+int daybake_parse_decimal(const char *text, double *out) { return text && out ? db_parse_decimal(text, out) : -1; }

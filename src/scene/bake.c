@@ -22,10 +22,9 @@
 #include "daybake/scene.h"
 #include "daybake/video.h"
 #include "scene/bake_internal.h"
+#include "scene/frame_internal.h"
 #include "scene/pipeline.h"
-#include "scene/lightmap.h"
 #include "scene/sun_hours.h"
-#include "trace/trace_internal.h"
 
 #define EARTH_RADIUS_M 6371008.8
 #define MAX_SINKS 8
@@ -40,17 +39,6 @@ static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static void notice(const daybake_bake_options *opt, const char *fmt, ...) DB_PRINTF(2, 3);
-static void notice(const daybake_bake_options *opt, const char *fmt, ...) {
-  if (!opt || !opt->notice) return;
-  char buf[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  opt->notice(opt->user, buf);
 }
 
 daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
@@ -277,13 +265,11 @@ typedef struct bake_state {
   daybake_sink *images;            /* also in sinks[]; its records feed the manifest */
   daybake_manifest *manifest;
   daybake_color_config *color;
-  daybake_tracer *tracer;
-  daybake_heightmap hm;
-  daybake_sun_frame *frames;
-  float *svf;
+  daybake_frame_context *fc;       /* terrain, sun path, models, tracer: what every frame needs */
+  const daybake_heightmap *hm;     /* fc's */
+  const daybake_sun_frame *frames;
+  const scene_geo *geo;
   int atlas_cols, atlas_rows;
-  daybake_scene *eff;              /* the scene with the values its heightmap file declares */
-  scene_geo geo;
   sun_hours *sunh;                 /* output.sun_hours / output.irradiation; NULL when neither */
   char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
   out_name named[MAX_SINKS + 4];
@@ -292,13 +278,8 @@ typedef struct bake_state {
 
 static void bake_state_free(bake_state *st) {
   for (int i = 0; i < st->nsinks; i++) daybake_sink_free(st->sinks[i]);
-  daybake_tracer_destroy(st->tracer);
   daybake_color_config_free(st->color);
-  daybake_heightmap_free(&st->hm);
-  free(st->frames);
-  free(st->svf);
-  free(st->eff);
-  scene_geo_free(&st->geo);
+  daybake_frame_context_free(st->fc);
   sun_hours_free(st->sunh);
 }
 
@@ -328,7 +309,7 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
   if (!failed) strcpy(st->sunh_json, j.data);
   db_buf_free(&j);
   if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "output.sun_hours: manifest entry too long");
-  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm.width, st->hm.height,
+  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm->width, st->hm->height,
                         &st->sunh, err);
 }
 
@@ -353,8 +334,8 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     vo.colorspace = nonempty(sc->output.video_colorspace);
     vo.overlay = sc->output.overlay;
     vo.max_size = sc->output.video_size;
-    vo.width = st->hm.width; /* the encoder is opened now: a size it refuses fails before any file */
-    vo.height = st->hm.height;
+    vo.width = st->hm->width; /* the encoder is opened now: a size it refuses fails before any file */
+    vo.height = st->hm->height;
     vo.channels = m->channels;
     daybake_sink *v;
     if ((s = daybake_sink_video_open(&vo, &v, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.video: ");
@@ -415,7 +396,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.color = st->color;
     io.colorspace = nonempty(sc->output.image_colorspace);
     daybake_raster_geo geo;
-    io.geo = scene_raster_geo(&st->geo, &st->hm, sc->terrain.nodata_hole, &geo);
+    io.geo = scene_raster_geo(st->geo, st->hm, sc->terrain.nodata_hole, &geo);
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
     if (st->nsinks >= MAX_SINKS) return db_fail(err, DAYBAKE_E_INVALID, "output: too many files");
     st->sinks[st->nsinks++] = st->images;
@@ -511,8 +492,6 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   daybake_bake_options opt;
   if (opt_in) opt = *opt_in; else daybake_bake_options_default(&opt);
   if (result) memset(result, 0, sizeof *result);
-  daybake_status s = daybake_scene_validate(scene_in, err);
-  if (s != DAYBAKE_OK) return s;
   double t_call = now_s();
   daybake_bake_stats *stats = result ? &result->stats : NULL;
   if (opt.threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt.threads);
@@ -524,71 +503,43 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
 
   bake_state st;
   memset(&st, 0, sizeof st);
-  int nframes = 0, done = 0, listed = 0, dir_existed = 1, lock_fd = -1;
+  int done = 0, listed = 0, dir_existed = 1, lock_fd = -1;
   size_t dir_existing = 0;
   char dir[DAYBAKE_PATH_MAX];
   char manifest_path[DAYBAKE_PATH_MAX * 2 + 32] = "";
-  char warning[512];
+  /* Terrain, sun path, models, tracer and sky view: the frame context every frame renders through. */
+  daybake_frame_options fo;
+  daybake_frame_options_default(&fo);
+  fo.threads = threads;
+  fo.first_frame = opt.first_frame;
+  fo.last_frame = opt.last_frame;
+  fo.max_image_samples = opt.max_image_samples;
+  fo.max_frames = opt.max_frames;
+  fo.notice = opt.notice;
+  fo.user = opt.user;
+  daybake_status s = daybake_frame_context_create(scene_in, &fo, &st.fc, err);
+  if (s != DAYBAKE_OK) goto fail;
   /* From here on the scene is the one with the heightmap's declared values filled in. */
-  if (!(st.eff = db_alloc(1, sizeof *st.eff, err))) return DAYBAKE_E_NOMEM;
-  if ((s = scene_resolve_georef(scene_in, st.eff, &st.geo, opt.notice, opt.user, err)) != DAYBAKE_OK) goto fail;
-  const daybake_scene *sc = st.eff;
-  if ((s = scene_sun_frames(sc, opt.max_frames, &st.frames, &nframes, warning, sizeof warning, err)) != DAYBAKE_OK) goto fail;
-  if (warning[0]) notice(&opt, "warning: %s", warning);
-  if (nframes < 1) { s = db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames"); goto fail; }
-
-  int first = opt.first_frame, last = opt.last_frame;
-  int ranged = !(first < 0 && last < 0);
-  if (!ranged) { first = 0; last = nframes - 1; }
-  if (first < 0 || last < first || last >= nframes) {
-    s = db_fail(err, DAYBAKE_E_INVALID, "--frames %d:%d: the day has frames 0:%d", opt.first_frame, opt.last_frame, nframes - 1);
-    goto fail;
-  }
+  const daybake_scene *sc = st.fc->sc;
+  const scene_models models = st.fc->models;
+  st.hm = &st.fc->hm;
+  st.geo = &st.fc->geo;
+  st.frames = st.fc->frames;
+  int nframes = st.fc->nframes, first = st.fc->first, last = st.fc->last;
+  int ranged = !(opt.first_frame < 0 && opt.last_frame < 0);
   int count = last - first + 1;
   char suffix[64] = "";
   if (ranged) snprintf(suffix, sizeof suffix, "_%04d-%04d", first, last);
 
-  if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK) goto fail;
-  scene_models models;
-  scene_decide_models(sc, &st.hm, st.frames, nframes, &models);
-  notice(&opt, "refraction %s: %s", models.refraction ? "on" : "off", models.refraction_why);
-  notice(&opt, "curvature %s: %s", models.curvature ? "on" : "off", models.curvature_why);
-  notice(&opt, "soft shadows %s: %s", models.soft ? "on" : "off", models.soft_why);
-  notice(&opt, "atmosphere %s: %s", models.atmosphere ? "on" : "off", models.atmosphere_why);
-  notice(&opt, "sky light %s: %s", models.sky_svf ? "svf" : "constant", models.sky_why);
-
-  daybake_trace_options to;
-  scene_trace_options(sc, &models, &to);
-  int workers, in_flight;
-  bake_pipeline_plan(threads, count, (size_t)st.hm.width * (size_t)st.hm.height * (size_t)models.channels * sizeof(float),
-                     &workers, &to.threads, &in_flight);
+  int workers, trace_threads, in_flight;
+  bake_pipeline_plan(threads, count, (size_t)st.hm->width * (size_t)st.hm->height * (size_t)models.channels * sizeof(float),
+                     &workers, &trace_threads, &in_flight);
+  frame_context_set_render_threads(st.fc, trace_threads);
   if (stats) {
     stats->threads = threads;
     stats->workers = workers;
-    stats->trace_threads = to.threads;
+    stats->trace_threads = trace_threads;
     stats->in_flight = in_flight;
-  }
-  if ((s = daybake_tracer_create(&st.hm, &to, &st.tracer, err)) != DAYBAKE_OK) goto fail;
-  {
-    double *az = db_alloc((size_t)count, sizeof(double), err);
-    if (!az) { s = DAYBAKE_E_NOMEM; goto fail; }
-    int naz = 0;
-    for (int i = first; i <= last; i++)
-      if (st.frames[i].pos.elevation_deg > -DAYBAKE_SUN_RADIUS_DEG)
-        az[naz++] = db_wrap360(st.frames[i].pos.azimuth_deg - sc->terrain.north_offset);
-    s = daybake_tracer_prepare(st.tracer, az, naz, err);
-    free(az);
-    if (s != DAYBAKE_OK) goto fail;
-    if (*daybake_tracer_note(st.tracer)) notice(&opt, "%s", daybake_tracer_note(st.tracer));
-  }
-
-  size_t n = (size_t)st.hm.width * (size_t)st.hm.height;
-  if (models.sky_svf) {
-    if (!(st.svf = db_alloc(n, sizeof(float), err))) {
-      s = db_fail_prefix(err, "sky-view factor for a %d x %d map: ", st.hm.width, st.hm.height);
-      goto fail;
-    }
-    if ((s = trace_sky_view_threads(&st.hm, sc->terrain.edge, 0, threads, st.svf, err)) != DAYBAKE_OK) goto fail;
   }
 
   if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st.color, err)) != DAYBAKE_OK) {
@@ -608,13 +559,13 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     if ((s = check_output_names(sc, &st, manifest_name, first, last, err)) != DAYBAKE_OK) goto fail;
   }
   if (st.atlas_cols > 0) {
-    double samples = (double)st.atlas_cols * st.hm.width * (double)st.atlas_rows * st.hm.height;
+    double samples = (double)st.atlas_cols * st.hm->width * (double)st.atlas_rows * st.hm->height;
     long long limit = opt.max_image_samples > 0 ? opt.max_image_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
     if (samples > (double)limit) {
       s = db_fail(err, DAYBAKE_E_INVALID,
                   "output.texture_array: the atlas would be %d x %d frames of %d x %d (%.4g samples), more than the "
                   "image size limit of %lld samples (--max-image-samples)", st.atlas_cols, st.atlas_rows,
-                  st.hm.width, st.hm.height, samples, limit);
+                  st.hm->width, st.hm->height, samples, limit);
       goto fail;
     }
   }
@@ -630,9 +581,8 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   snprintf(manifest_path, sizeof manifest_path, "%s/manifest%s.json", dir, suffix);
   {
     char *scene_json = daybake_scene_to_json(sc);
-    char *models_json = scene_models_json(&models);
-    if (!scene_json || !models_json) {
-      free(scene_json); free(models_json);
+    const char *models_json = st.fc->models_json;
+    if (!scene_json) {
       s = db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
       goto fail_output;
     }
@@ -642,7 +592,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       char buf[512];
       snprintf(buf, sizeof buf,
                "{\"width\": %d, \"height\": %d, \"dx\": %.10g, \"dy\": %.10g, \"base_m\": %.10g, \"relief_m\": %.10g, \"holes\": %zu}",
-               st.hm.width, st.hm.height, st.hm.dx, st.hm.dy, st.hm.base, (double)st.hm.hmax - st.hm.hmin, st.hm.holes);
+               st.hm->width, st.hm->height, st.hm->dx, st.hm->dy, st.hm->base, (double)st.hm->hmax - st.hm->hmin, st.hm->holes);
       s = daybake_manifest_set(st.manifest, "terrain", buf, err);
     }
     if (s == DAYBAKE_OK) {
@@ -651,14 +601,13 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
                first, last, nframes, models.channels, daybake_method_name(sc->light.method));
       s = daybake_manifest_set(st.manifest, "frames_range", buf, err);
     }
-    if (s == DAYBAKE_OK && st.geo.json) s = daybake_manifest_set(st.manifest, "georef", st.geo.json, err);
+    if (s == DAYBAKE_OK && st.geo->json) s = daybake_manifest_set(st.manifest, "georef", st.geo->json, err);
     if (s == DAYBAKE_OK && st.atlas_cols > 0) {
       char buf[128];
       snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st.atlas_cols, st.atlas_rows);
       s = daybake_manifest_set(st.manifest, "atlas", buf, err);
     }
     free(scene_json);
-    free(models_json);
     if (s != DAYBAKE_OK) goto fail_output;
   }
   if (result) {
@@ -667,9 +616,9 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   }
 
   bake_pipeline pl = {
-    .sc = sc, .models = &models, .hm = &st.hm, .svf = st.svf, .tracer = st.tracer, .frames = st.frames,
+    .fc = st.fc, .frames = st.frames,
     .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
-    .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
+    .manifest = st.manifest, .workers = workers, .trace_threads = trace_threads, .in_flight = in_flight,
     .opt = &opt, .result = result, .sunh = st.sunh, .day_frames = nframes,
   };
   if (stats) stats->load_s = now_s() - t_call;
@@ -680,7 +629,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     daybake_raster_geo geo;
     char span[128];
     snprintf(span, sizeof span, "%s .. %s (%d frames)", st.frames[first].utc_text, st.frames[last].utc_text, count);
-    if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) != DAYBAKE_OK ||
+    if ((s = sun_hours_write(st.sunh, st.hm->holes ? st.hm->h : NULL, scene_raster_geo(st.geo, st.hm, 0, &geo), span, err)) != DAYBAKE_OK ||
         (s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err)) != DAYBAKE_OK)
       goto fail_output;
   }

@@ -17,10 +17,8 @@
 #include <time.h>
 
 #include "core/internal.h"
-#include "scene/lightmap.h"
 #include "scene/pipeline.h"
 #include "scene/sun_hours.h"
-#include "trace/trace_internal.h"
 
 /* A frame's buffer is counted in frames held at once: two beyond the ones being traced keep the
  * ordered outputs busy while the tracers start the next frames; frames of this size or more keep one. */
@@ -89,49 +87,23 @@ static void pipe_fail(pipe_state *p, daybake_status s, const daybake_error *e) {
   pthread_mutex_unlock(&p->mu);
 }
 
-/* Trace, slope and compose of frame i into lm: the same calls, on the same data, whatever the
- * number of frames in flight. */
+/* Frame i into its slot: rendered through the frame context (the same calls, on the same data,
+ * whatever the number of frames in flight), added to the sun-hours maps, described for the sinks. */
 static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slope_buf, pipe_slot *slot,
                                     double *trace_s, double *compose_s, daybake_error *err) {
   const bake_pipeline *in = p->in;
-  const daybake_scene *sc = in->sc;
-  const scene_models *m = in->models;
-  const daybake_heightmap *hm = in->hm;
+  const daybake_frame_context *fc = in->fc;
   const daybake_sun_frame *f = &in->frames[i];
-  size_t n = (size_t)hm->width * (size_t)hm->height;
-  double az = db_wrap360(f->pos.azimuth_deg - sc->terrain.north_offset);
-  double el = f->pos.elevation_deg;
-  lightmap_light light;
-  light.ambient = sc->light.ambient;
-  light.channels = m->channels;
-  double tr[3] = {1, 1, 1};
-  if (m->atmosphere) daybake_sun_transmittance(f->pos.elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity, tr);
-  for (int k = 0; k < 3; k++) {
-    light.sun_rgb[k] = sc->light.sun_color[k] * tr[k];
-    light.shadow_rgb[k] = sc->light.shadow_color[k];
-  }
-  const float *holes = hm->holes ? hm->h : NULL;
-  int night = el <= (m->soft ? -DAYBAKE_SUN_RADIUS_DEG : 0.0);
-  daybake_status s;
-  double t0 = now_s();
-  if (!night) {
-    if ((s = daybake_tracer_shadow(in->tracer, az, el, vis, err)) != DAYBAKE_OK) return db_fail_prefix(err, "frame %d: ", i);
-    double t1 = now_s();
-    *trace_s += t1 - t0;
-    t0 = t1;
-    /* Grey lightmaps compose in place over the slope term: one buffer less per sample. */
-    float *slope = m->channels == 1 ? slot->lm : slope_buf;
-    if ((s = trace_slope_threads(hm, sc->terrain.normals, sc->terrain.edge, az, el, in->trace_threads, slope, err)) != DAYBAKE_OK)
-      return s;
-    /* Before the compose, which overwrites a grey frame's slope term in place. */
-    if (in->sunh)
-      sun_hours_add(in->sunh, vis, slope, sun_hours_frame_weight(in->frames, in->day_frames, i),
-                    daybake_sun_direct_normal(f->utc, f->pos.elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity));
-    lightmap_compose(&light, vis, slope, in->svf, holes, n, in->trace_threads, slot->lm);
-  } else {
-    lightmap_compose(&light, NULL, NULL, in->svf, holes, n, in->trace_threads, slot->lm);
-  }
-  *compose_s += now_s() - t0;
+  daybake_frame_buffers buf = {slot->lm, vis, slope_buf};
+  daybake_frame_stats fs;
+  daybake_status s = daybake_frame_render(fc, &f->pos, &buf, &fs, err);
+  if (s != DAYBAKE_OK) return db_fail_prefix(err, "frame %d: ", i);
+  *trace_s += fs.trace_s;
+  *compose_s += fs.compose_s;
+  if (in->sunh && fs.lit)
+    sun_hours_add(in->sunh, vis, slope_buf, sun_hours_frame_weight(in->frames, in->day_frames, i),
+                  daybake_sun_direct_normal(f->utc, f->pos.elevation_true_deg, fc->sc->sun.site_elevation,
+                                            fc->sc->light.turbidity));
 
   daybake_frame *fr = &slot->frame;
   memset(fr, 0, sizeof *fr);
@@ -140,10 +112,10 @@ static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slo
   snprintf(fr->info.utc_text, sizeof fr->info.utc_text, "%s", f->utc_text);
   snprintf(fr->info.local_text, sizeof fr->info.local_text, "%s", f->local_text);
   fr->info.azimuth_deg = f->pos.azimuth_deg;
-  fr->info.elevation_deg = el;
-  fr->width = hm->width;
-  fr->height = hm->height;
-  fr->channels = m->channels;
+  fr->info.elevation_deg = f->pos.elevation_deg;
+  fr->width = fc->hm.width;
+  fr->height = fc->hm.height;
+  fr->channels = fc->models.channels;
   fr->pixels = slot->lm;
   return DAYBAKE_OK;
 }
@@ -296,7 +268,8 @@ daybake_status bake_pipeline_run(const bake_pipeline *in, int *done_out, int *li
   p.in = in;
   p.count = in->last - in->first + 1;
   if (in->nsinks > MAX_PIPE_SINKS) return db_fail(err, DAYBAKE_E_INTERNAL, "bake: too many outputs");
-  const daybake_heightmap *hm = in->hm;
+  const daybake_heightmap *hm = &in->fc->hm;
+  const int channels = in->fc->models.channels;
   size_t n = (size_t)hm->width * (size_t)hm->height;
   int nw = in->workers, nk = in->in_flight;
   daybake_status s = DAYBAKE_OK;
@@ -308,11 +281,12 @@ daybake_status bake_pipeline_run(const bake_pipeline *in, int *done_out, int *li
   ordered_arg oa[MAX_PIPE_SINKS];
   if (!wa || !p.slots || !p.state || !wt) { s = DAYBAKE_E_NOMEM; goto out; }
   for (int k = 0; k < nk; k++)
-    if (!(p.slots[k].lm = db_alloc(n * (size_t)in->models->channels, sizeof(float), err))) { s = DAYBAKE_E_NOMEM; goto out; }
+    if (!(p.slots[k].lm = db_alloc(n * (size_t)channels, sizeof(float), err))) { s = DAYBAKE_E_NOMEM; goto out; }
   for (int w = 0; w < nw; w++) {
     wa[w].p = &p;
     if (!(wa[w].vis = db_alloc(n, sizeof(float), err))) { s = DAYBAKE_E_NOMEM; goto out; }
-    if (in->models->channels == 3 && !(wa[w].slope = db_alloc(n, sizeof(float), err))) { s = DAYBAKE_E_NOMEM; goto out; }
+    /* A grey frame composes over its slope term unless the sun-hours maps need it after. */
+    if ((channels == 3 || in->sunh) && !(wa[w].slope = db_alloc(n, sizeof(float), err))) { s = DAYBAKE_E_NOMEM; goto out; }
   }
   for (int k = 0; k < in->nsinks; k++)
     if (!daybake_sink_concurrent(in->sinks[k])) p.ordered[p.nordered++] = k;

@@ -5,14 +5,10 @@
 
 #include "daybake/encode.h"
 #include "daybake/scene.h"
-#include "scene/bake_internal.h"
+#include "scene/frame_internal.h"
 
 typedef struct bake_pipeline {
-  const daybake_scene *sc;
-  const scene_models *models;
-  const daybake_heightmap *hm;
-  const float *svf;                 /* NULL: constant sky */
-  daybake_tracer *tracer;           /* prepared, created with .threads = trace_threads */
+  const daybake_frame_context *fc;  /* renders each frame, with .render_threads = trace_threads */
   const daybake_sun_frame *frames;  /* the whole day */
   int first, last;
   daybake_sink **sinks;

@@ -539,3 +539,16 @@ static size_t horizon_bytes(int width, int height, const daybake_trace_options *
 
 const trace_method_ops trace_horizon_ops = { "horizon", horizon_create, horizon_prepare, horizon_shadow,
                                              horizon_destroy, horizon_bytes, horizon_note };
+
+void daybake_horizon_plan_make(const double *azimuths_deg, int count, double tolerance_deg, int width, int height,
+                               daybake_horizon_plan *out) {
+  horizon_plan p;
+  horizon_plan_make(azimuths_deg, count, tolerance_deg, width, height, &p);
+  memset(out, 0, sizeof *out);
+  out->directions = p.count;
+  out->own_azimuths = p.own_azimuths;
+  out->span_deg = p.span_deg;
+  out->step_deg = p.step_deg;
+  out->bytes = p.bytes;
+  snprintf(out->reason, sizeof out->reason, "%s", p.reason);
+}

@@ -43,8 +43,11 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
   const double tan_lo = tan(db_rad(el - r_deg));
   const double tan_hi = el + r_deg >= 90 ? INFINITY : tan(db_rad(el + r_deg));
 
+  /* opt->rows: the bench's subset of a large map's rows, each traced exactly as in a whole map. */
+  const long nrows = opt->rows ? opt->row_count : H;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
-  for (long j = 0; j < H; j++) {
+  for (long q = 0; q < nrows; q++) {
+    const long j = opt->rows ? opt->rows[q] : q;
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;
       if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }

@@ -29,6 +29,11 @@ daybake_status trace_slope_threads(const daybake_heightmap *hm, daybake_normal_a
                                    double azimuth_deg, double elevation_deg, int threads, float *out,
                                    daybake_error *err);
 
+/* daybake_tracer_shadow on `threads` threads (0 = the calling thread's OpenMP default) instead of
+ * the count the tracer was created with: a bake's frames traced at once each take their share. */
+daybake_status trace_tracer_shadow_threads(daybake_tracer *t, double azimuth_deg, double elevation_deg, int threads,
+                                           float *visibility, daybake_error *err);
+
 /* Every sample with a surface lit (1), holes 0: a zenith sun, which casts nothing. */
 void trace_visibility_all_lit(const daybake_heightmap *hm, float *visibility);
 

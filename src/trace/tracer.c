@@ -76,6 +76,7 @@ struct daybake_tracer {
   daybake_trace_options opt;
   const trace_method_ops *ops;
   void *state;
+  int *rows;              /* opt.rows' copy, or NULL */
 };
 
 daybake_status daybake_tracer_create(const daybake_heightmap *hm, const daybake_trace_options *opt,
@@ -105,14 +106,28 @@ daybake_status daybake_tracer_create(const daybake_heightmap *hm, const daybake_
   if (!(o.earth_radius_eff_m >= 0) || !isfinite(o.earth_radius_eff_m))
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: effective Earth radius %g m is negative", o.earth_radius_eff_m);
 
+  if (o.rows && o.method != DAYBAKE_METHOD_REFERENCE)
+    return db_fail(err, DAYBAKE_E_UNSUPPORTED, "tracer: a row subset is for the reference only, not %s",
+                   method_names[o.method]);
+  if (o.rows && o.row_count < 1) return db_fail(err, DAYBAKE_E_INVALID, "tracer: a row subset of %d rows", o.row_count);
+  for (int q = 0; o.rows && q < o.row_count; q++)
+    if (o.rows[q] < 0 || o.rows[q] >= hm->height)
+      return db_fail(err, DAYBAKE_E_INVALID, "tracer: row %d is outside the map's %d rows", o.rows[q], hm->height);
+  if (!o.rows) o.row_count = 0;
+
   daybake_tracer *t = db_calloc(1, sizeof *t, err);
   if (!t) return DAYBAKE_E_NOMEM;
+  if (o.rows) {
+    if (!(t->rows = db_alloc((size_t)o.row_count, sizeof(int), err))) { free(t); return DAYBAKE_E_NOMEM; }
+    memcpy(t->rows, o.rows, (size_t)o.row_count * sizeof(int));
+    o.rows = t->rows;
+  }
   t->hm = hm;
   t->opt = o;
   t->ops = method_table[o.method];
   if (t->ops->create) {
     daybake_status s = t->ops->create(hm, &t->opt, &t->state, err);
-    if (s != DAYBAKE_OK) { free(t); return s; }
+    if (s != DAYBAKE_OK) { free(t->rows); free(t); return s; }
   }
   *out = t;
   return DAYBAKE_OK;
@@ -136,6 +151,11 @@ const char *daybake_tracer_note(const daybake_tracer *t) {
 
 daybake_status daybake_tracer_shadow(daybake_tracer *t, double azimuth_deg, double elevation_deg,
                                      float *visibility, daybake_error *err) {
+  return trace_tracer_shadow_threads(t, azimuth_deg, elevation_deg, t->opt.threads, visibility, err);
+}
+
+daybake_status trace_tracer_shadow_threads(daybake_tracer *t, double azimuth_deg, double elevation_deg, int threads,
+                                           float *visibility, daybake_error *err) {
   const daybake_heightmap *hm = t->hm;
   size_t n = (size_t)hm->width * (size_t)hm->height;
   if (!isfinite(azimuth_deg) || !isfinite(elevation_deg))
@@ -144,17 +164,22 @@ daybake_status daybake_tracer_shadow(daybake_tracer *t, double azimuth_deg, doub
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: sun elevation %g deg is outside [-90, 90]", elevation_deg);
   double night_limit = t->opt.soft ? -t->opt.sun_radius_deg : 0.0;
   if (elevation_deg <= night_limit) {
-    memset(visibility, 0, n * sizeof *visibility);
+    if (!t->rows) memset(visibility, 0, n * sizeof *visibility);
+    for (int q = 0; t->rows && q < t->opt.row_count; q++)
+      memset(visibility + (size_t)t->rows[q] * (size_t)hm->width, 0, (size_t)hm->width * sizeof *visibility);
     return DAYBAKE_OK;
   }
   trace_sun sun;
   trace_sun_init(&sun, db_wrap360(azimuth_deg), elevation_deg);
-  return t->ops->shadow(t->state, hm, &t->opt, &sun, visibility, err);
+  daybake_trace_options o = t->opt;
+  o.threads = threads;
+  return t->ops->shadow(t->state, hm, &o, &sun, visibility, err);
 }
 
 void daybake_tracer_destroy(daybake_tracer *t) {
   if (!t) return;
   if (t->ops->destroy) t->ops->destroy(t->state);
+  free(t->rows);
   free(t);
 }
 

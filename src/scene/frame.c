@@ -1,0 +1,210 @@
+/* One frame of a scene (daybake/frame.h): the set-up a bake does before its first frame, kept in
+ * a context, and the per-frame trace, slope term and composition the bake's workers, `shade` and
+ * `bench --models` share. */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/internal.h"
+#include "scene/frame_internal.h"
+#include "scene/lightmap.h"
+#include "trace/trace_internal.h"
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static void notice(const daybake_frame_options *opt, const char *fmt, ...) DB_PRINTF(2, 3);
+static void notice(const daybake_frame_options *opt, const char *fmt, ...) {
+  if (!opt->notice) return;
+  char buf[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  opt->notice(opt->user, buf);
+}
+
+void daybake_frame_options_default(daybake_frame_options *opt) {
+  memset(opt, 0, sizeof *opt);
+  opt->first_frame = -1;
+  opt->last_frame = -1;
+}
+
+void daybake_frame_context_free(daybake_frame_context *ctx) {
+  if (!ctx) return;
+  daybake_tracer_destroy(ctx->tracer);
+  daybake_heightmap_free(&ctx->hm);
+  free(ctx->frames);
+  free(ctx->svf);
+  free(ctx->models_json);
+  free(ctx->sc);
+  scene_geo_free(&ctx->geo);
+  free(ctx);
+}
+
+/* The tracer, prepared for the azimuths of the frames first..last the sun is up in. */
+static daybake_status make_tracer(daybake_frame_context *c, const daybake_frame_options *opt, daybake_error *err) {
+  daybake_trace_options to;
+  scene_trace_options(c->sc, &c->models, &to);
+  to.threads = opt->threads;
+  daybake_status s = daybake_tracer_create(&c->hm, &to, &c->tracer, err);
+  if (s != DAYBAKE_OK) return s;
+  double *az = db_alloc((size_t)(c->last - c->first + 1), sizeof(double), err);
+  if (!az) return DAYBAKE_E_NOMEM;
+  int naz = 0;
+  for (int i = c->first; i <= c->last; i++)
+    if (c->frames[i].pos.elevation_deg > -DAYBAKE_SUN_RADIUS_DEG)
+      az[naz++] = db_wrap360(c->frames[i].pos.azimuth_deg - c->sc->terrain.north_offset);
+  s = daybake_tracer_prepare(c->tracer, az, naz, err);
+  free(az);
+  if (s == DAYBAKE_OK && *daybake_tracer_note(c->tracer)) notice(opt, "%s", daybake_tracer_note(c->tracer));
+  return s;
+}
+
+static daybake_status context_init(daybake_frame_context *c, const daybake_scene *scene, const daybake_frame_options *opt,
+                                   daybake_error *err) {
+  daybake_status s = daybake_scene_validate(scene, err);
+  if (s != DAYBAKE_OK) return s;
+  if (opt->threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt->threads);
+  if (!(c->sc = db_alloc(1, sizeof *c->sc, err))) return DAYBAKE_E_NOMEM;
+  if ((s = scene_resolve_georef(scene, c->sc, &c->geo, opt->notice, opt->user, err)) != DAYBAKE_OK) return s;
+  char warning[512];
+  s = scene_sun_frames(c->sc, opt->max_frames, &c->frames, &c->nframes, warning, sizeof warning, err);
+  if (s != DAYBAKE_OK) return s;
+  if (warning[0]) notice(opt, "warning: %s", warning);
+  if (c->nframes < 1) return db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames");
+  c->first = opt->first_frame;
+  c->last = opt->last_frame;
+  if (c->first < 0 && c->last < 0) { c->first = 0; c->last = c->nframes - 1; }
+  if (c->first < 0 || c->last < c->first || c->last >= c->nframes)
+    return db_fail(err, DAYBAKE_E_INVALID, "--frames %d:%d: the day has frames 0:%d", opt->first_frame,
+                   opt->last_frame, c->nframes - 1);
+
+  if ((s = scene_load_terrain(c->sc, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK) return s;
+  scene_models *m = &c->models;
+  scene_decide_models(c->sc, &c->hm, c->frames, c->nframes, m);
+  notice(opt, "refraction %s: %s", m->refraction ? "on" : "off", m->refraction_why);
+  notice(opt, "curvature %s: %s", m->curvature ? "on" : "off", m->curvature_why);
+  notice(opt, "soft shadows %s: %s", m->soft ? "on" : "off", m->soft_why);
+  notice(opt, "atmosphere %s: %s", m->atmosphere ? "on" : "off", m->atmosphere_why);
+  notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
+  if (!(c->models_json = scene_models_json(m))) return db_fail(err, DAYBAKE_E_NOMEM, "models: out of memory");
+  if ((s = make_tracer(c, opt, err)) != DAYBAKE_OK) return s;
+
+  if (m->sky_svf) {
+    size_t n = (size_t)c->hm.width * (size_t)c->hm.height;
+    if (!(c->svf = db_alloc(n, sizeof(float), err)))
+      return db_fail_prefix(err, "sky-view factor for a %d x %d map: ", c->hm.width, c->hm.height);
+    if ((s = trace_sky_view_threads(&c->hm, c->sc->terrain.edge, 0, opt->threads, c->svf, err)) != DAYBAKE_OK) return s;
+  }
+  c->render_threads = opt->threads;
+  return DAYBAKE_OK;
+}
+
+daybake_status daybake_frame_context_create(const daybake_scene *scene, const daybake_frame_options *opt_in,
+                                            daybake_frame_context **out, daybake_error *err) {
+  *out = NULL;
+  daybake_frame_options opt;
+  if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
+  daybake_frame_context *c = db_calloc(1, sizeof *c, err);
+  if (!c) return DAYBAKE_E_NOMEM;
+  daybake_status s = context_init(c, scene, &opt, err);
+  if (s != DAYBAKE_OK) { daybake_frame_context_free(c); return s; }
+  *out = c;
+  return DAYBAKE_OK;
+}
+
+void frame_context_set_render_threads(daybake_frame_context *ctx, int threads) { ctx->render_threads = threads; }
+
+int daybake_frame_context_width(const daybake_frame_context *ctx) { return ctx->hm.width; }
+int daybake_frame_context_height(const daybake_frame_context *ctx) { return ctx->hm.height; }
+int daybake_frame_context_channels(const daybake_frame_context *ctx) { return ctx->models.channels; }
+const daybake_heightmap *daybake_frame_context_heightmap(const daybake_frame_context *ctx) { return &ctx->hm; }
+const char *daybake_frame_context_models_json(const daybake_frame_context *ctx) { return ctx->models_json; }
+
+const daybake_raster_geo *daybake_frame_context_geo(const daybake_frame_context *ctx, daybake_raster_geo *out) {
+  return scene_raster_geo(&ctx->geo, &ctx->hm, ctx->sc->terrain.nodata_hole, out);
+}
+
+const daybake_sun_frame *daybake_frame_context_frames(const daybake_frame_context *ctx, int *count) {
+  if (count) *count = ctx->nframes;
+  return ctx->frames;
+}
+
+daybake_status daybake_frame_context_sun_at(const daybake_frame_context *ctx, double utc, daybake_sun_position *pos,
+                                            daybake_error *err) {
+  daybake_site site;
+  scene_site(ctx->sc, &site);
+  site.refraction = ctx->models.refraction;
+  return daybake_sun_position_at(&site, utc, pos, err);
+}
+
+daybake_status daybake_frame_context_day_events(const daybake_frame_context *ctx, daybake_sun_day *day,
+                                                daybake_error *err) {
+  const daybake_scene *sc = ctx->sc;
+  if (sc->sun.mode != DAYBAKE_SUN_ASTRONOMICAL)
+    return db_fail(err, DAYBAKE_E_INVALID, "sun.mode: the day's events need an astronomical sun");
+  daybake_site site;
+  scene_site(sc, &site);
+  daybake_date date;
+  daybake_timezone tz;
+  daybake_status s = daybake_date_parse(sc->sun.date, &date, err);
+  if (s != DAYBAKE_OK) return db_fail_prefix(err, "sun.date: ");
+  if ((s = daybake_timezone_parse(sc->sun.timezone, &tz, err)) != DAYBAKE_OK) return db_fail_prefix(err, "sun.timezone: ");
+  return daybake_sun_day_events(&site, &tz, date, day, err);
+}
+
+daybake_status daybake_frame_render(const daybake_frame_context *ctx, const daybake_sun_position *sun,
+                                    const daybake_frame_buffers *buf, daybake_frame_stats *stats, daybake_error *err) {
+  daybake_frame_stats st = {0};
+  if (stats) *stats = st;
+  if (!ctx || !sun || !buf || !buf->lightmap) return db_fail(err, DAYBAKE_E_INVALID, "frame: no context, sun or lightmap buffer");
+  const daybake_scene *sc = ctx->sc;
+  const scene_models *m = &ctx->models;
+  const daybake_heightmap *hm = &ctx->hm;
+  const size_t n = (size_t)hm->width * (size_t)hm->height;
+  const int threads = ctx->render_threads;
+  double az = db_wrap360(sun->azimuth_deg - sc->terrain.north_offset);
+  double el = sun->elevation_deg;
+  lightmap_light light;
+  light.ambient = sc->light.ambient;
+  light.channels = m->channels;
+  double tr[3] = {1, 1, 1};
+  if (m->atmosphere) daybake_sun_transmittance(sun->elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity, tr);
+  for (int k = 0; k < 3; k++) {
+    light.sun_rgb[k] = sc->light.sun_color[k] * tr[k];
+    light.shadow_rgb[k] = sc->light.shadow_color[k];
+  }
+  const float *holes = hm->holes ? hm->h : NULL;
+  int night = el <= (m->soft ? -DAYBAKE_SUN_RADIUS_DEG : 0.0);
+  double t0 = now_s();
+  if (night) {
+    lightmap_compose(&light, NULL, NULL, ctx->svf, holes, n, threads, buf->lightmap);
+    st.compose_s = now_s() - t0;
+    if (stats) *stats = st;
+    return DAYBAKE_OK;
+  }
+  float *vis = buf->visibility, *slope = buf->slope, *own_vis = NULL, *own_slope = NULL;
+  if (!vis && !(vis = own_vis = db_alloc(n, sizeof(float), err))) return DAYBAKE_E_NOMEM;
+  /* A grey frame composes in place over its slope term: one buffer less per sample. */
+  if (!slope) slope = m->channels == 1 ? buf->lightmap : (own_slope = db_alloc(n, sizeof(float), err));
+  daybake_status s = slope ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
+  if (s == DAYBAKE_OK) s = trace_tracer_shadow_threads(ctx->tracer, az, el, threads, vis, err);
+  double t1 = now_s();
+  st.trace_s = t1 - t0;
+  if (s == DAYBAKE_OK)
+    s = trace_slope_threads(hm, sc->terrain.normals, sc->terrain.edge, az, el, threads, slope, err);
+  if (s == DAYBAKE_OK) lightmap_compose(&light, vis, slope, ctx->svf, holes, n, threads, buf->lightmap);
+  st.compose_s = now_s() - t1;
+  st.lit = 1;
+  free(own_vis);
+  free(own_slope);
+  if (stats && s == DAYBAKE_OK) *stats = st;
+  return s;
+}
