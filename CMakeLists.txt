@@ -157,15 +157,16 @@ add_library(daybake::daybake ALIAS daybake)
 add_library(daybake::daybake_static ALIAS daybake_static)
 
 # The CLI: its commands as a library (so that tests/cli can link them), main.c as the program.
-file(GLOB _cli_src CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/cli/*.c")
+# It is a program on the public API: it links libdaybake and sees include/daybake only (never
+# src/, its own headers by relative name), so a private header cannot creep back into it.
+file(GLOB _cli_src CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/cli/*.c" "${PROJECT_SOURCE_DIR}/src/cli/*.cpp")
 list(REMOVE_ITEM _cli_src "${PROJECT_SOURCE_DIR}/src/cli/main.c")
 add_library(daybake_clicmd STATIC ${_cli_src})
-target_link_libraries(daybake_clicmd PUBLIC daybake_scene)
-target_compile_definitions(daybake_clicmd PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# OpenImageIO for the bench plot's canvas (plot_canvas.cpp), OpenMP for the bench's timers.
+target_link_libraries(daybake_clicmd PUBLIC daybake_static PRIVATE PkgConfig::OIIO OpenMP::OpenMP_C)
 add_executable(daybake_cli "${PROJECT_SOURCE_DIR}/src/cli/main.c")
 set_target_properties(daybake_cli PROPERTIES OUTPUT_NAME daybake RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 target_link_libraries(daybake_cli PRIVATE daybake_clicmd)
-target_compile_definitions(daybake_cli PRIVATE DAYBAKE_VERSION_STRING="${PROJECT_VERSION}" DAYBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 install(TARGETS daybake_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS daybake daybake_static EXPORT daybakeTargets

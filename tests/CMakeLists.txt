@@ -41,6 +41,8 @@ foreach(_i RANGE 0 ${_last} 2)
     set(_target ${_stage}_${_name})
     add_executable(${_target} ${_t})
     target_link_libraries(${_target} PRIVATE ${_lib} daybake_testutil)
+    # The CLI sees the public headers only; its tests may look inside.
+    target_include_directories(${_target} PRIVATE "${PROJECT_SOURCE_DIR}/src")
     add_test(NAME ${_stage}/${_name} COMMAND ${_target})
     set_tests_properties(${_stage}/${_name} PROPERTIES SKIP_RETURN_CODE 77 LABELS "unit;${_stage}"
       TIMEOUT 300 ENVIRONMENT "DAYBAKE_BIN=$<TARGET_FILE:daybake_cli>")

@@ -107,12 +107,12 @@ typedef struct daybake_image_write_options {
   const daybake_image_attr *attrs;
   int nattrs;
   const daybake_raster_geo *geo; /* NULL, or georeferencing (TIFF only) */
+  int make_folders;     /* 1: create the missing folders of path; 0: a missing folder is an error */
 } daybake_image_write_options;
 
 /* Writes width x height x channels (1, 3 or 4, interleaved) float samples to `path` as data (no
- * colour transform), the format from its extension (.png, .tif/.tiff, .exr), creating missing
- * parent folders: written to a temp file beside it and renamed, so `path` is the whole new image
- * or untouched. opt NULL = defaults. */
+ * colour transform), the format from its extension (.png, .tif/.tiff, .exr): written to a temp
+ * file beside it and renamed, so `path` is the whole new image or untouched. opt NULL = defaults. */
 daybake_status daybake_image_write(const char *path, const float *pixels, int width, int height, int channels,
                                    const daybake_image_write_options *opt, daybake_error *err);
 

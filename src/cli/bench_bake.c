@@ -13,9 +13,9 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include "cli/bench_bake.h"
-#include "cli/bench_load.h"
-#include "cli/commands.h"
+#include "bench_bake.h"
+#include "bench_load.h"
+#include "commands.h"
 #include "daybake/scene.h"
 
 #define BENCH_MAX_SETS 64

@@ -11,8 +11,8 @@
 #include <string.h>
 #include <sys/resource.h>
 
-#include "cli/bench_engine.h"
-#include "cli/bench_load.h"
+#include "bench_engine.h"
+#include "bench_load.h"
 #include "daybake/sun.h"
 #include "daybake/terrain.h"
 #include "daybake/trace.h"

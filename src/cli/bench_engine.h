@@ -3,7 +3,7 @@
 #ifndef DAYBAKE_CLI_BENCH_ENGINE_H
 #define DAYBAKE_CLI_BENCH_ENGINE_H
 
-#include "cli/bench_report.h"
+#include "bench_report.h"
 #include "daybake/trace.h"
 
 #define BENCH_MAX_LIST 64

@@ -3,7 +3,7 @@
  * schedules threads, not processes). Threads of this process, not child processes, so that a
  * bench killed or failing halfway leaves nothing running behind it. */
 #define _POSIX_C_SOURCE 200809L
-#include "cli/bench_load.h"
+#include "bench_load.h"
 
 #include <pthread.h>
 #include <stdatomic.h>

@@ -10,8 +10,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "cli/bench_models.h"
-#include "cli/commands.h"
+#include "bench_models.h"
+#include "commands.h"
 #include "daybake/daybake.h"
 
 typedef struct model_case {

@@ -1,13 +1,62 @@
-/* Table, JSON, SVG and PNG forms of `daybake bench` results (see bench_report.h). */
+/* Table, JSON, SVG and PNG forms of `daybake bench` results (see bench_report.h). JSON and SVG
+ * are built in memory (open_memstream) and written whole by daybake_file_write. */
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <ctype.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/bench_report.h"
+#include "bench_report.h"
+#include "daybake/encode.h"
 #include "daybake/trace.h"
-#include "core/internal.h"
-#include "encode/oiio_draw.h"
+#include "plot_canvas.h"
+
+static daybake_status report_fail(daybake_error *err, daybake_status status, const char *fmt, ...)
+  __attribute__((format(printf, 3, 4)));
+static daybake_status report_fail(daybake_error *err, daybake_status status, const char *fmt, ...) {
+  if (!err) return status;
+  char msg[sizeof err->message];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  err->status = status;
+  memcpy(err->message, msg, sizeof msg);
+  return status;
+}
+
+/* A text built in memory, then written to its file whole. */
+typedef struct text_out { FILE *f; char *data; size_t len; } text_out;
+
+static int text_open(text_out *t) {
+  t->data = NULL;
+  t->len = 0;
+  t->f = open_memstream(&t->data, &t->len);
+  return t->f ? 0 : -1;
+}
+
+static daybake_status text_write(text_out *t, const char *path, const char *what, daybake_error *err) {
+  int bad = ferror(t->f) != 0;
+  if (fclose(t->f) != 0) bad = 1;
+  daybake_status s = bad ? report_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building %s", path, what)
+                         : daybake_file_write(path, t->data, t->len, err);
+  free(t->data);
+  return s;
+}
+
+/* A JSON string: quoted, with ", \\ and control characters escaped. */
+static void json_string(FILE *f, const char *s) {
+  fputc('"', f);
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
+    else if (c < 0x20) fprintf(f, "\\u%04x", c);
+    else fputc(c, f);
+  }
+  fputc('"', f);
+}
 
 void bench_report_init(bench_report *rep, const char *map, int width, int height, double dx, double dy,
                        int threads, int ref_subset, int ref_rows, int ref_step) {
@@ -73,38 +122,36 @@ void bench_report_print(const bench_report *rep, FILE *f) {
 }
 
 daybake_status bench_report_json(const bench_report *rep, const char *path, daybake_error *err) {
-  db_buf b = {0};
-  db_buf_puts(&b, "{\n  \"map\": ");
-  db_buf_json_string(&b, rep->map);
-  db_buf_printf(&b, ",\n  \"width\": %d, \"height\": %d, \"dx\": %.6g, \"dy\": %.6g, \"threads\": %d,\n",
+  text_out b;
+  if (text_open(&b) != 0) return report_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building JSON", path);
+  fputs("{\n  \"map\": ", b.f);
+  json_string(b.f, rep->map);
+  fprintf(b.f, ",\n  \"width\": %d, \"height\": %d, \"dx\": %.6g, \"dy\": %.6g, \"threads\": %d,\n",
                 rep->width, rep->height, rep->dx, rep->dy, rep->threads);
-  db_buf_printf(&b, "  \"reference_rows\": {\"subset\": %s, \"rows\": %d, \"step\": %d},\n",
+  fprintf(b.f, "  \"reference_rows\": {\"subset\": %s, \"rows\": %d, \"step\": %d},\n",
                 rep->ref_subset ? "true" : "false", rep->ref_rows, rep->ref_step);
-  if (rep->floor_seconds > 0) db_buf_printf(&b, "  \"memory_floor_s\": %.6g,\n", rep->floor_seconds);
-  db_buf_puts(&b, "  \"results\": [\n");
+  if (rep->floor_seconds > 0) fprintf(b.f, "  \"memory_floor_s\": %.6g,\n", rep->floor_seconds);
+  fputs("  \"results\": [\n", b.f);
   for (int i = 0; i < rep->n; i++) {
     const bench_result *r = &rep->r[i];
-    db_buf_puts(&b, "    {\"method\": ");
-    db_buf_json_string(&b, r->method);
-    if (r->day) db_buf_printf(&b, ", \"day\": true, \"day_total_s\": %.6g, \"day_prepare_s\": %.6g", r->day_total, r->day_prepare);
-    else db_buf_printf(&b, ", \"day\": false, \"azimuth_deg\": %.6g, \"elevation_deg\": %.6g", r->az, r->el);
-    db_buf_printf(&b, ", \"soft\": %s, \"seconds_per_frame\": %.6g", r->soft ? "true" : "false", r->seconds);
-    if (r->ratio_ref > 0) db_buf_printf(&b, ", \"ratio_reference\": %.6g", r->ratio_ref);
-    else db_buf_puts(&b, ", \"ratio_reference\": null");
-    if (r->ratio_seed > 0) db_buf_printf(&b, ", \"ratio_seed\": %.6g", r->ratio_seed);
-    if (rep->floor_seconds > 0) db_buf_printf(&b, ", \"ratio_memory_floor\": %.6g", r->seconds / rep->floor_seconds);
-    else db_buf_puts(&b, ", \"ratio_seed\": null");
-    db_buf_printf(&b, ", \"disagree_pct\": %.6g, \"lightmap_mae\": %.6g", r->disagree_pct, r->light_mae);
-    if (r->soft) db_buf_printf(&b, ", \"soft_visibility_mae\": %.6g", r->vis_mae);
-    else db_buf_puts(&b, ", \"soft_visibility_mae\": null");
-    db_buf_printf(&b, ", \"work_bytes\": %.0f, \"peak_rss_bytes\": %.0f}%s\n", r->work_bytes, r->peak_rss,
+    fputs("    {\"method\": ", b.f);
+    json_string(b.f, r->method);
+    if (r->day) fprintf(b.f, ", \"day\": true, \"day_total_s\": %.6g, \"day_prepare_s\": %.6g", r->day_total, r->day_prepare);
+    else fprintf(b.f, ", \"day\": false, \"azimuth_deg\": %.6g, \"elevation_deg\": %.6g", r->az, r->el);
+    fprintf(b.f, ", \"soft\": %s, \"seconds_per_frame\": %.6g", r->soft ? "true" : "false", r->seconds);
+    if (r->ratio_ref > 0) fprintf(b.f, ", \"ratio_reference\": %.6g", r->ratio_ref);
+    else fputs(", \"ratio_reference\": null", b.f);
+    if (r->ratio_seed > 0) fprintf(b.f, ", \"ratio_seed\": %.6g", r->ratio_seed);
+    if (rep->floor_seconds > 0) fprintf(b.f, ", \"ratio_memory_floor\": %.6g", r->seconds / rep->floor_seconds);
+    else fputs(", \"ratio_seed\": null", b.f);
+    fprintf(b.f, ", \"disagree_pct\": %.6g, \"lightmap_mae\": %.6g", r->disagree_pct, r->light_mae);
+    if (r->soft) fprintf(b.f, ", \"soft_visibility_mae\": %.6g", r->vis_mae);
+    else fputs(", \"soft_visibility_mae\": null", b.f);
+    fprintf(b.f, ", \"work_bytes\": %.0f, \"peak_rss_bytes\": %.0f}%s\n", r->work_bytes, r->peak_rss,
                   i + 1 < rep->n ? "," : "");
   }
-  db_buf_puts(&b, "  ]\n}\n");
-  if (b.failed) { db_buf_free(&b); return db_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building JSON", path); }
-  daybake_status s = db_write_file_atomic(path, b.data, b.len, err);
-  db_buf_free(&b);
-  return s;
+  fputs("  ]\n}\n", b.f);
+  return text_write(&b, path, "JSON", err);
 }
 
 /* One colour per method; a row's method label is the method name, optionally followed by
@@ -189,57 +236,55 @@ void bench_plot_paint(const bench_report *rep, const plot_painter *p) {
   }
 }
 
-static void svg_escaped(db_buf *b, const char *s) {
+static void svg_escaped(FILE *b, const char *s) {
   for (; *s; s++) {
-    if (*s == '<') db_buf_puts(b, "&lt;");
-    else if (*s == '&') db_buf_puts(b, "&amp;");
-    else if (*s == '>') db_buf_puts(b, "&gt;");
-    else if (*s == '"') db_buf_puts(b, "&quot;");
-    else db_buf_printf(b, "%c", *s);
+    if (*s == '<') fputs("&lt;", b);
+    else if (*s == '&') fputs("&amp;", b);
+    else if (*s == '>') fputs("&gt;", b);
+    else if (*s == '"') fputs("&quot;", b);
+    else fputc(*s, b);
   }
 }
 
 static void svg_line(void *ctx, double x0, double y0, double x1, double y1, const char *colour) {
-  db_buf_printf(ctx, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n", x0, y0, x1, y1, colour);
+  fprintf(ctx, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\"/>\n", x0, y0, x1, y1, colour);
 }
 
 static void svg_frame(void *ctx, double x, double y, double w, double h, const char *colour) {
-  db_buf_printf(ctx, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"%s\"/>\n",
+  fprintf(ctx, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"%s\"/>\n",
                 x, y, w, h, colour);
 }
 
 static void svg_text(void *ctx, double x, double y, int size, plot_anchor anchor, int vertical,
                      const char *colour, const char *text) {
   static const char *const anchors[] = {"start", "middle", "end"};
-  db_buf_printf(ctx, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"%d\" fill=\"%s\"", x, y,
+  fprintf(ctx, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" font-size=\"%d\" fill=\"%s\"", x, y,
                 size, colour);
-  if (anchor != PLOT_START) db_buf_printf(ctx, " text-anchor=\"%s\"", anchors[anchor]);
-  if (vertical) db_buf_printf(ctx, " transform=\"rotate(-90 %.1f %.1f)\"", x, y);
-  db_buf_puts(ctx, ">");
+  if (anchor != PLOT_START) fprintf(ctx, " text-anchor=\"%s\"", anchors[anchor]);
+  if (vertical) fprintf(ctx, " transform=\"rotate(-90 %.1f %.1f)\"", x, y);
+  fputs(">", ctx);
   svg_escaped(ctx, text);
-  db_buf_puts(ctx, "</text>\n");
+  fputs("</text>\n", ctx);
 }
 
 static void svg_marker(void *ctx, double cx, double cy, double r, const char *colour, const char *tip) {
-  db_buf_printf(ctx, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%g\" fill=\"%s\"", cx, cy, r, colour);
-  if (!tip) { db_buf_puts(ctx, "/>\n"); return; }
-  db_buf_puts(ctx, "><title>");
+  fprintf(ctx, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%g\" fill=\"%s\"", cx, cy, r, colour);
+  if (!tip) { fputs("/>\n", ctx); return; }
+  fputs("><title>", ctx);
   svg_escaped(ctx, tip);
-  db_buf_puts(ctx, "</title></circle>\n");
+  fputs("</title></circle>\n", ctx);
 }
 
 daybake_status bench_report_svg(const bench_report *rep, const char *path, daybake_error *err) {
-  db_buf b = {0};
-  db_buf_printf(&b, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n",
+  text_out b;
+  if (text_open(&b) != 0) return report_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building SVG", path);
+  fprintf(b.f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n",
                 PLOT_W, PLOT_H, PLOT_W, PLOT_H);
-  db_buf_puts(&b, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
-  plot_painter p = {&b, svg_line, svg_frame, svg_text, svg_marker};
+  fputs("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n", b.f);
+  plot_painter p = {b.f, svg_line, svg_frame, svg_text, svg_marker};
   bench_plot_paint(rep, &p);
-  db_buf_puts(&b, "</svg>\n");
-  if (b.failed) { db_buf_free(&b); return db_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory building SVG", path); }
-  daybake_status s = db_write_file_atomic(path, b.data, b.len, err);
-  db_buf_free(&b);
-  return s;
+  fputs("</svg>\n", b.f);
+  return text_write(&b, path, "SVG", err);
 }
 
 /* The PNG painter: the first text that fails (a missing font) is kept and reported. */
@@ -279,11 +324,12 @@ daybake_status bench_report_png(const bench_report *rep, const char *path, dayba
   daybake_error local = {0};
   if (!err) err = &local;
   db_canvas *canvas = db_canvas_create(PLOT_W, PLOT_H, (db_rgb){1, 1, 1}, err);
-  if (!canvas) return db_fail_prefix(err, "%s: ", path);
+  if (!canvas) return report_fail(err, err->status, "%s: %s", path, err->message);
   png_painter pp = {canvas, DAYBAKE_OK, err};
   plot_painter p = {&pp, png_line, png_frame, png_text, png_marker};
   bench_plot_paint(rep, &p);
-  daybake_status s = pp.status != DAYBAKE_OK ? db_fail_prefix(err, "%s: ", path) : db_canvas_write(canvas, path, err);
+  daybake_status s = pp.status != DAYBAKE_OK ? report_fail(err, pp.status, "%s: %s", path, err->message)
+                                              : db_canvas_write(canvas, path, err);
   db_canvas_free(canvas);
   return s;
 }
@@ -304,7 +350,7 @@ daybake_status bench_report_plot(const bench_report *rep, const char *path, dayb
   case 's': return bench_report_svg(rep, path, err);
   case 'p': return bench_report_png(rep, path, err);
   }
-  return db_fail(err, DAYBAKE_E_INVALID, "%s: the plot is written as .svg or .png", path);
+  return report_fail(err, DAYBAKE_E_INVALID, "%s: the plot is written as .svg or .png", path);
 }
 
 void bench_report_free(bench_report *rep) {

@@ -9,7 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli/commands.h"
+#include "commands.h"
 #include "daybake/daybake.h"
 
 static volatile int bake_cancel = 0;

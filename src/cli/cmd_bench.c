@@ -7,12 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/bench_bake.h"
-#include "cli/bench_engine.h"
-#include "cli/bench_load.h"
-#include "cli/bench_models.h"
-#include "cli/bench_report.h"
-#include "cli/commands.h"
+#include "bench_bake.h"
+#include "bench_engine.h"
+#include "bench_load.h"
+#include "bench_models.h"
+#include "bench_report.h"
+#include "commands.h"
 #include "daybake/trace.h"
 
 static void bench_usage(FILE *f) {

@@ -9,7 +9,7 @@
 #include <string.h>
 #include <strings.h>
 
-#include "cli/commands.h"
+#include "commands.h"
 #include "daybake/daybake.h"
 
 static void shade_usage(FILE *f) {
@@ -214,7 +214,7 @@ static daybake_status shade_write(const shade_args *a, const daybake_frame_conte
     {"daybake:sun_elevation", NULL, a->el},
   };
   daybake_raster_geo geo;
-  daybake_image_write_options wo = {a->bits, attrs, 4, a->heightmap ? daybake_frame_context_geo(ctx, &geo) : NULL};
+  daybake_image_write_options wo = {a->bits, attrs, 4, a->heightmap ? daybake_frame_context_geo(ctx, &geo) : NULL, 1};
   return daybake_image_write(a->out, layers[which], daybake_frame_context_width(ctx), daybake_frame_context_height(ctx),
                              1, &wo, err);
 }

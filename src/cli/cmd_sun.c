@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/commands.h"
+#include "commands.h"
 #include "daybake/sun.h"
 
 static void sun_usage(FILE *f) {

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli/commands.h"
+#include "commands.h"
 #include "daybake/encode.h"
 
 static void verify_usage(FILE *f) {

@@ -46,7 +46,7 @@ daybake_status daybake_image_write(const char *path, const float *pixels, int wi
   im.attrs = attrs;
   im.nattrs = opt.nattrs;
   im.geo = opt.geo;
-  daybake_status s = db_mkdir_parents(path, err);
+  daybake_status s = opt.make_folders ? db_mkdir_parents(path, err) : DAYBAKE_OK;
   if (s == DAYBAKE_OK) s = db_image_write_atomic(path, &im, 1, exr ? "zip" : NULL, NULL, NULL, err);
   free(attrs);
   free(stored);

@@ -1,19 +1,20 @@
-// OpenImageIO ImageBufAlgo adapter behind oiio_draw.h: the drawing canvas of the bench plot's
-// PNG form. Exceptions never cross into C: entry points that can fail catch them and report.
-#include "encode/oiio_draw.h"
+// OpenImageIO ImageBufAlgo adapter behind plot_canvas.h: the drawing canvas of the bench plot's
+// PNG form, written through the library's daybake_image_write. Exceptions never cross into C:
+// entry points that can fail catch them and report.
+#include "plot_canvas.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <cerrno>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
 
-#include "core/internal.h"
-#include "encode/oiio_image.h"
+#include "daybake/encode.h"
 
 // RGBA float with alpha kept at 1: ImageBufAlgo draws "over" only on images with an alpha
 // channel, which is what lets a partial coverage blend. Single-threaded calls: the primitives
@@ -29,6 +30,21 @@ void colour_over(float out[4], db_rgb c, float a) {
   out[0] = c.r * a; out[1] = c.g * a; out[2] = c.b * a; out[3] = a;
 }
 
+daybake_status canvas_fail(daybake_error *err, daybake_status status, const char *fmt, ...)
+#if defined(__GNUC__)
+  __attribute__((format(printf, 3, 4)))
+#endif
+  ;
+daybake_status canvas_fail(daybake_error *err, daybake_status status, const char *fmt, ...) {
+  if (!err) return status;
+  err->status = status;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err->message, sizeof err->message, fmt, ap);
+  va_end(ap);
+  return status;
+}
+
 std::string exception_text(const char *what) {
   return std::string("OpenImageIO: ") + what;
 }
@@ -39,7 +55,7 @@ extern "C" {
 
 db_canvas *db_canvas_create(int width, int height, db_rgb background, daybake_error *err) {
   if (width < 1 || height < 1 || width > 1 << 15 || height > 1 << 15) {
-    db_fail(err, DAYBAKE_E_INVALID, "canvas %dx%d: width and height must be 1..32768", width, height);
+    canvas_fail(err, DAYBAKE_E_INVALID, "canvas %dx%d: width and height must be 1..32768", width, height);
     return nullptr;
   }
   try {
@@ -49,7 +65,7 @@ db_canvas *db_canvas_create(int width, int height, db_rgb background, daybake_er
     OIIO::ImageBufAlgo::fill(c->buf, bg, OIIO::ROI(), 1);
     return c;
   } catch (const std::exception &e) {
-    db_fail(err, DAYBAKE_E_NOMEM, "canvas %dx%d: %s", width, height, exception_text(e.what()).c_str());
+    canvas_fail(err, DAYBAKE_E_NOMEM, "canvas %dx%d: %s", width, height, exception_text(e.what()).c_str());
     return nullptr;
   }
 }
@@ -104,7 +120,7 @@ daybake_status db_canvas_text(db_canvas *c, int x, int y, const char *text, int 
     OIIO::ROI box = OIIO::ImageBufAlgo::text_size(text, size, DB_CANVAS_FONT);
     if (!box.defined()) {
       OIIO::geterror();
-      return db_fail(err, DAYBAKE_E_UNSUPPORTED,
+      return canvas_fail(err, DAYBAKE_E_UNSUPPORTED,
                      "font %s: OpenImageIO cannot find it (Debian: fonts-dejavu-core; $OPENIMAGEIO_FONTS "
                      "adds folders to search)", DB_CANVAS_FONT);
     }
@@ -115,7 +131,7 @@ daybake_status db_canvas_text(db_canvas *c, int x, int y, const char *text, int 
       if (!OIIO::ImageBufAlgo::render_text(c->buf, x + shift, y, text, size, DB_CANVAS_FONT, ink,
                                            OIIO::ImageBufAlgo::TextAlignX::Left,
                                            OIIO::ImageBufAlgo::TextAlignY::Baseline, 0, OIIO::ROI(), 1)) {
-        return db_fail(err, DAYBAKE_E_IO, "text '%s': %s", text, c->buf.geterror().c_str());
+        return canvas_fail(err, DAYBAKE_E_IO, "text '%s': %s", text, c->buf.geterror().c_str());
       }
       return DAYBAKE_OK;
     }
@@ -126,7 +142,7 @@ daybake_status db_canvas_text(db_canvas *c, int x, int y, const char *text, int 
     if (!OIIO::ImageBufAlgo::render_text(strip, -box.xbegin, -box.ybegin, text, size, DB_CANVAS_FONT, ink,
                                          OIIO::ImageBufAlgo::TextAlignX::Left,
                                          OIIO::ImageBufAlgo::TextAlignY::Baseline, 0, OIIO::ROI(), 1)) {
-      return db_fail(err, DAYBAKE_E_IO, "text '%s': %s", text, strip.geterror().c_str());
+      return canvas_fail(err, DAYBAKE_E_IO, "text '%s': %s", text, strip.geterror().c_str());
     }
     for (OIIO::ImageBuf::ConstIterator<float> p(strip); !p.done(); ++p) {
       if (!(p[3] > 0.0f)) continue;
@@ -136,28 +152,24 @@ daybake_status db_canvas_text(db_canvas *c, int x, int y, const char *text, int 
     }
     return DAYBAKE_OK;
   } catch (const std::exception &e) {
-    return db_fail(err, DAYBAKE_E_INTERNAL, "text '%s': %s", text, exception_text(e.what()).c_str());
+    return canvas_fail(err, DAYBAKE_E_INTERNAL, "text '%s': %s", text, exception_text(e.what()).c_str());
   }
 }
 
 daybake_status db_canvas_write(const db_canvas *c, const char *path, daybake_error *err) {
   try {
     const OIIO::ImageSpec &spec = c->buf.spec();
-    std::vector<unsigned char> rgb((size_t)spec.width * (size_t)spec.height * 3);
-    if (!c->buf.get_pixels(OIIO::ROI(0, spec.width, 0, spec.height, 0, 1, 0, 3), OIIO::TypeDesc::UINT8,
+    std::vector<float> rgb((size_t)spec.width * (size_t)spec.height * 3);
+    if (!c->buf.get_pixels(OIIO::ROI(0, spec.width, 0, spec.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
                            rgb.data())) {
-      return db_fail(err, DAYBAKE_E_INTERNAL, "%s: cannot read the canvas back: %s", path,
+      return canvas_fail(err, DAYBAKE_E_INTERNAL, "%s: cannot read the canvas back: %s", path,
                      c->buf.geterror().c_str());
     }
-    db_image im{};
-    im.width = spec.width;
-    im.height = spec.height;
-    im.channels = 3;
-    im.type = DB_PIXEL_U8;
-    im.pixels = rgb.data();
-    return db_image_write_atomic(path, &im, 1, nullptr, nullptr, nullptr, err);
+    daybake_image_write_options wo{};
+    wo.bits = 8;
+    return daybake_image_write(path, rgb.data(), spec.width, spec.height, 3, &wo, err);
   } catch (const std::exception &e) {
-    return db_fail(err, DAYBAKE_E_NOMEM, "%s: %s", path, exception_text(e.what()).c_str());
+    return canvas_fail(err, DAYBAKE_E_NOMEM, "%s: %s", path, exception_text(e.what()).c_str());
   }
 }
 

@@ -1,8 +1,8 @@
-/* C interface to a small raster canvas drawn with OpenImageIO's ImageBufAlgo (oiio_draw.cpp):
+/* C interface to a small raster canvas drawn with OpenImageIO's ImageBufAlgo (plot_canvas.cpp):
  * lines, boxes, anti-aliased discs and FreeType text, written as an 8-bit RGB image. Used for
  * the PNG form of the `daybake bench` plot. Every error names the file or the font. */
-#ifndef DAYBAKE_ENCODE_OIIO_DRAW_H
-#define DAYBAKE_ENCODE_OIIO_DRAW_H
+#ifndef DAYBAKE_CLI_PLOT_CANVAS_H
+#define DAYBAKE_CLI_PLOT_CANVAS_H
 
 #include "daybake/error.h"
 
@@ -44,7 +44,8 @@ daybake_status db_canvas_text(db_canvas *c, int x, int y, const char *text, int 
                               db_text_align align, int vertical, daybake_error *err);
 
 /* Writes the canvas as 8-bit RGB in the format of `path`'s extension (PNG for the plot), through
- * "path.tmp" renamed into place: a failure leaves no file and any old one untouched. */
+ * daybake_image_write (a temp file renamed into place): a failure leaves no file and any old one
+ * untouched. */
 daybake_status db_canvas_write(const db_canvas *c, const char *path, daybake_error *err);
 
 #ifdef __cplusplus
