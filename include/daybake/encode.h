@@ -205,17 +205,22 @@ void daybake_manifest_discard(daybake_manifest *m);
 /* Final rewrite with "complete": complete. Frees m. */
 daybake_status daybake_manifest_close(daybake_manifest *m, int complete, daybake_error *err);
 
-typedef struct daybake_verify_report {
-  int frames;                /* frames listed */
-  int mismatched;            /* frames whose file decodes to another checksum */
-  int missing;               /* frames whose file is missing or unreadable */
-  char bad[4096];            /* comma-separated "index:file" of mismatched/missing frames */
-  /* The same frames one per line, "INDEX FILE: checksum differs" or "INDEX FILE: missing or
-   * unreadable (REASON)", for people; cut with a last line "..." when it does not fit. */
-  char details[16384];
-  int checked;               /* frames that have a file and a checksum (the others are not decoded) */
-  int complete;              /* the manifest's "complete": 1 true, 0 false or absent */
-} daybake_verify_report;
+/* What verify found, behind accessors (opaque: its lists may grow without changing the ABI).
+ * daybake_verify_report_create makes an empty one; daybake_verify fills it. */
+typedef struct daybake_verify_report daybake_verify_report;
+daybake_verify_report *daybake_verify_report_create(void); /* NULL when out of memory */
+void daybake_verify_report_free(daybake_verify_report *report);
+int daybake_verify_report_frames(const daybake_verify_report *report);     /* frames listed */
+int daybake_verify_report_checked(const daybake_verify_report *report);    /* frames with a file and a checksum
+                                                                              (the others are not decoded) */
+int daybake_verify_report_mismatched(const daybake_verify_report *report); /* decode to another checksum */
+int daybake_verify_report_missing(const daybake_verify_report *report);    /* missing or unreadable */
+int daybake_verify_report_complete(const daybake_verify_report *report);   /* the manifest's "complete" */
+/* Comma-separated "index:file" of the mismatched and missing frames. */
+const char *daybake_verify_report_bad(const daybake_verify_report *report);
+/* The same frames one per line, "INDEX FILE: checksum differs" or "INDEX FILE: missing or
+ * unreadable (REASON)", for people; cut with a last line "..." when long. */
+const char *daybake_verify_report_details(const daybake_verify_report *report);
 
 typedef struct daybake_verify_options {
   int allow_outside;           /* 1: frame files may be absolute, contain "..", be symlinks or lie

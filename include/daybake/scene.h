@@ -4,6 +4,7 @@
 #ifndef DAYBAKE_SCENE_H
 #define DAYBAKE_SCENE_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "daybake/error.h"
 #include "daybake/sun.h"
@@ -21,90 +22,25 @@ typedef enum daybake_switch { DAYBAKE_AUTO = -1, DAYBAKE_OFF = 0, DAYBAKE_ON = 1
 typedef enum daybake_sun_mode { DAYBAKE_SUN_ASTRONOMICAL = 0, DAYBAKE_SUN_KEYFRAMES } daybake_sun_mode;
 typedef enum daybake_sky_mode { DAYBAKE_SKY_CONSTANT = 0, DAYBAKE_SKY_SVF } daybake_sky_mode;
 
-typedef struct daybake_scene {
-  char name[128];                     /* preset file stem, "default" for the built-in scene */
-  char base_dir[DAYBAKE_PATH_MAX];    /* folder relative paths in the preset resolve against */
-
-  struct {
-    char heightmap[DAYBAKE_PATH_MAX]; /* "" = generated terrain */
-    int size;                         /* generated terrain: samples per side */
-    uint64_t seed;
-    double cell_size, cell_size_y;    /* metres; cell_size_y 0 = same as cell_size */
-    double height_scale, height_offset;
-    daybake_edge edge;
-    int has_nodata;
-    double nodata;
-    int nodata_hole;                  /* 1: holes (no shadow, bake as 0); 0: fill (default) */
-    double north_offset;              /* degrees: true azimuth of grid-up (subtracted from the sun
-                                         azimuth); NAN = auto (the file's grid convergence, else 0) */
-    int band;                         /* band (channel) of the heightmap file, 1-based */
-    daybake_normal_alg normals;
-  } terrain;
-
-  struct {
-    daybake_sun_mode mode;
-    double latitude, longitude, site_elevation;
-    char timezone[64];
-    char date[32];
-    char start[32], end[32];
-    double step;                      /* minutes; 0 when frames is used */
-    int frames;
-    double pressure, temperature;
-    double delta_t;                   /* NaN = model */
-    daybake_switch refraction;        /* auto: on for astronomical, off for keyframes */
-    char keyframes[2048];
-  } sun;
-
-  struct {
-    daybake_method method;
-    double ambient;
-    double sun_color[3], shadow_color[3];
-    daybake_switch soft;
-    daybake_switch curvature;
-    double refraction_coefficient;    /* k of R_eff = R / (1 - k) */
-    daybake_switch atmosphere;        /* sun colour and intensity from air mass */
-    double turbidity;
-    daybake_sky_mode sky;
-    double horizon_tolerance;         /* degrees */
-    double march_step;                /* cells */
-  } light;
-
-  struct {
-    char dir[DAYBAKE_PATH_MAX];
-    char images[DAYBAKE_PATH_MAX];    /* pattern relative to dir; "" = no image sequence */
-    int image_bits;                   /* 0 = format default */
-    char image_colorspace[64];
-    char video[DAYBAKE_PATH_MAX];     /* relative to dir; "" = none */
-    int video_size;                   /* longest side of the video in pixels; 0 = map size */
-    char video_codec[16];
-    double fps;
-    int crf;                          /* -1 = encoder default */
-    int64_t bitrate;                  /* 0 = use crf */
-    char video_preset[32];
-    char video_colorspace[64];
-    int overlay;
-    char texture_array[DAYBAKE_PATH_MAX]; /* comma-separated: *.ktx2, *.exr (stack), *.atlas.png */
-    char texture_format[16];          /* auto, r8, rgba8_srgb, r16f, rgba16f */
-    int mipmaps;
-    char texture_colorspace[64];
-    char ocio_config[DAYBAKE_PATH_MAX];
-    char sun_hours[DAYBAKE_PATH_MAX];   /* GeoTIFF of hours of direct sun, relative to dir; "" none */
-    char irradiation[DAYBAKE_PATH_MAX]; /* GeoTIFF of clear-sky direct irradiation, Wh/m^2; "" none */
-  } output;
-
-  /* Which keys a preset or --set gave (bit i = key i of daybake_scene_keys), so that values a
-   * heightmap file declares are used unless the user set them. The built-in default scene's own
-   * values count as not given. */
-  uint64_t given[2];
-} daybake_scene;
+/* Opaque: every preset key lives behind daybake_scene_set / daybake_scene_get, so a key added in
+ * a later version changes no struct a host compiled against. */
+typedef struct daybake_scene daybake_scene;
 
 /* Every key with its type, default, unit and meaning, as printed by `daybake bake --keys` and
  * documented in the README's preset reference. */
 typedef struct daybake_scene_key {
   const char *section, *key, *type, *default_value, *unit, *doc;
+  int bounded;                        /* 1: a number or int key with the inclusive bounds below */
+  double min, max;
 } daybake_scene_key;
 const daybake_scene_key *daybake_scene_keys(int *count);
 
+/* A scene with every key at its documented default (as daybake_scene_init); NULL when out of
+ * memory. Free with daybake_scene_free. */
+daybake_scene *daybake_scene_create(void);
+void daybake_scene_free(daybake_scene *scene);
+/* dst = src, every key and which were given. */
+void daybake_scene_copy(daybake_scene *dst, const daybake_scene *src);
 /* Key defaults only (no preset applied): every key at its documented default. */
 void daybake_scene_init(daybake_scene *scene);
 /* The built-in default scene (presets/default.ini, compiled in). */
@@ -117,6 +53,17 @@ daybake_status daybake_scene_load(daybake_scene *scene, const char *path, daybak
 daybake_status daybake_scene_parse(daybake_scene *scene, const char *text, const char *label, daybake_error *err);
 /* One "section.key=value" override (relative paths resolve against the current folder). */
 daybake_status daybake_scene_set(daybake_scene *scene, const char *assignment, daybake_error *err);
+/* The value of "section.key" as text, in the form daybake_scene_set takes ("auto", "true",
+ * "1,0.97,0.92", "none", a path as resolved against the preset's folder), so that setting it back
+ * changes nothing. DAYBAKE_E_INVALID for an unknown key or a value longer than size - 1. */
+daybake_status daybake_scene_get(const daybake_scene *scene, const char *key, char *value, size_t size,
+                                 daybake_error *err);
+/* A number or int key's value (NaN for "auto" and a NoData of "none"); DAYBAKE_E_INVALID for an
+ * unknown or non-numeric key. */
+daybake_status daybake_scene_get_number(const daybake_scene *scene, const char *key, double *value,
+                                        daybake_error *err);
+/* The preset file's stem, "default" for the built-in scene ("" for key defaults). */
+const char *daybake_scene_name(const daybake_scene *scene);
 /* 1 when the preset or an override gave section.key (0 for defaults and unknown keys). */
 int daybake_scene_key_given(const daybake_scene *scene, const char *section, const char *key);
 /* Cross-key checks (e.g. step and frames both set). */

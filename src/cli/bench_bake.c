@@ -55,6 +55,16 @@ typedef struct bench_run {
   char message[1024];
 } bench_run;
 
+/* one = sc with every output but kinds[keep] (none when keep < 0) switched off. */
+static void without_outputs(daybake_scene *one, const daybake_scene *sc, int keep, const char *const kinds[3]) {
+  daybake_scene_copy(one, sc);
+  for (int k = 0; k < 3; k++) {
+    char set[64];
+    snprintf(set, sizeof set, "output.%s=", kinds[k]);
+    if (k != keep) daybake_scene_set(one, set, NULL); /* emptying an output key cannot fail */
+  }
+}
+
 static void run_bake(const daybake_scene *sc, const daybake_bake_options *base, const char *dir, bench_run *r) {
   daybake_bake_options opt = *base;
   opt.out_dir = dir;
@@ -133,16 +143,16 @@ int bench_bake(int argc, char **argv) {
   }
 
   daybake_error err = {0};
-  daybake_scene *sc = malloc(sizeof *sc), *one = malloc(sizeof *one);
-  if (!sc || !one) { free(sc); free(one); cli_error("out of memory"); return 1; }
+  daybake_scene *sc = daybake_scene_create(), *one = daybake_scene_create();
+  if (!sc || !one) { daybake_scene_free(sc); daybake_scene_free(one); cli_error("out of memory"); return 1; }
   daybake_status s = preset ? daybake_scene_load(sc, preset, &err) : daybake_scene_default(sc, &err);
   for (int i = 0; s == DAYBAKE_OK && i < nsets; i++) s = daybake_scene_set(sc, sets[i], &err);
-  if (s != DAYBAKE_OK) { cli_error("%s", err.message); free(sc); free(one); return 2; }
+  if (s != DAYBAKE_OK) { cli_error("%s", err.message); daybake_scene_free(sc); daybake_scene_free(one); return 2; }
 
   const char *tmp = getenv("TMPDIR");
   char dir[4096];
   snprintf(dir, sizeof dir, "%s/daybake-bench-XXXXXX", tmp && *tmp ? tmp : "/tmp");
-  if (!mkdtemp(dir)) { cli_error("bench --bake: cannot create a temporary folder in %s", tmp && *tmp ? tmp : "/tmp"); free(sc); free(one); return 1; }
+  if (!mkdtemp(dir)) { cli_error("bench --bake: cannot create a temporary folder in %s", tmp && *tmp ? tmp : "/tmp"); daybake_scene_free(sc); daybake_scene_free(one); return 1; }
   char out[4200];
   snprintf(out, sizeof out, "%s/out", dir);
 
@@ -165,8 +175,8 @@ int bench_bake(int argc, char **argv) {
 
   if (alone) {
     /* The tracer alone (no outputs), then each output alone: its own working time. */
-    *one = *sc;
-    one->output.images[0] = one->output.video[0] = one->output.texture_array[0] = 0;
+    const char *kinds[3] = {"images", "video", "texture_array"};
+    without_outputs(one, sc, -1, kinds);
     bench_run r;
     run_bake(one, &opt, out, &r);
     if (r.status != DAYBAKE_OK) { bench_load_stop(); cli_error("bench --bake: no outputs: %s", r.message); rc = 1; goto done; }
@@ -174,15 +184,11 @@ int bench_bake(int argc, char **argv) {
     char slowest_name[64] = "trace + compose";
     printf("alone (same run):\n");
     print_stage("trace + compose", r.res.stats.pipeline_s, r.res.frames_written);
-    const char *kinds[3] = {"images", "video", "texture_array"};
     for (int k = 0; k < 3; k++) {
-      *one = *sc;
-      if (k != 0) one->output.images[0] = 0;
-      if (k != 1) one->output.video[0] = 0;
-      if (k != 2) one->output.texture_array[0] = 0;
-      if (k == 0 && !sc->output.images[0]) continue;
-      if (k == 1 && !sc->output.video[0]) continue;
-      if (k == 2 && !sc->output.texture_array[0]) continue;
+      char key[64], value[8];
+      snprintf(key, sizeof key, "output.%s", kinds[k]);
+      if (daybake_scene_get(sc, key, value, sizeof value, NULL) == DAYBAKE_OK && !value[0]) continue;
+      without_outputs(one, sc, k, kinds);
       run_bake(one, &opt, out, &r);
       if (r.status != DAYBAKE_OK) { bench_load_stop(); cli_error("bench --bake: %s alone: %s", kinds[k], r.message); rc = 1; goto done; }
       for (int j = 0; j < r.res.stats.outputs; j++) {
@@ -204,7 +210,7 @@ int bench_bake(int argc, char **argv) {
 
 done:
   remove_tree(dir);
-  free(sc);
-  free(one);
+  daybake_scene_free(sc);
+  daybake_scene_free(one);
   return rc;
 }

@@ -114,12 +114,12 @@ static int models_parse(int argc, char **argv, daybake_scene *sc, const char **p
 
 int bench_models(int argc, char **argv) {
   daybake_error err = {0};
-  daybake_scene *sc = malloc(sizeof *sc);
+  daybake_scene *sc = daybake_scene_create();
   if (!sc) { cli_error("out of memory"); return 1; }
   const char *preset;
   char def[4096];
   int markdown, rc = models_parse(argc, argv, sc, &preset, &markdown, def, sizeof def);
-  if (rc) { free(sc); return rc < 0 ? 0 : rc; }
+  if (rc) { daybake_scene_free(sc); return rc < 0 ? 0 : rc; }
 
   daybake_frame_context *ctx[NCASES] = {NULL};
   double setup_s[NCASES];
@@ -171,6 +171,6 @@ int bench_models(int argc, char **argv) {
   }
 done:
   for (int c = 0; c < NCASES; c++) daybake_frame_context_free(ctx[c]);
-  free(sc);
+  daybake_scene_free(sc);
   return rc;
 }

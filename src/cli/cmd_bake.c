@@ -152,14 +152,14 @@ int cmd_bake(int argc, char **argv) {
   }
 
   daybake_error err = {0};
-  daybake_scene *scene = malloc(sizeof *scene);
+  daybake_scene *scene = daybake_scene_create();
   if (!scene) { cli_error("out of memory"); free(sets); return 1; }
   daybake_status s = preset ? daybake_scene_load(scene, preset, &err) : daybake_scene_default(scene, &err);
   for (int i = 0; s == DAYBAKE_OK && i < nsets; i++) s = daybake_scene_set(scene, sets[i], &err);
   free(sets);
   if (s != DAYBAKE_OK) {
     cli_error("%s", err.message);
-    free(scene);
+    daybake_scene_free(scene);
     return 2;
   }
 
@@ -181,7 +181,7 @@ int cmd_bake(int argc, char **argv) {
   signal(SIGTERM, on_sigint);
   daybake_bake_result res;
   s = daybake_bake(scene, &opt, &res, &err);
-  free(scene);
+  daybake_scene_free(scene);
   if (pc.printed && s != DAYBAKE_OK) fputc('\n', stderr);
   if (s != DAYBAKE_OK) {
     cli_error("%s", err.message);

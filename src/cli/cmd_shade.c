@@ -174,7 +174,7 @@ static daybake_status shade_scene(const shade_args *a, daybake_scene *sc, daybak
 /* The frame for the options' sun: visibility, slope term and lightmap, each n floats. */
 static daybake_status shade_render(const shade_args *a, daybake_frame_context **ctx, float **layers,
                                    daybake_error *err) {
-  daybake_scene *sc = malloc(sizeof *sc);
+  daybake_scene *sc = daybake_scene_create();
   if (!sc) { snprintf(err->message, sizeof err->message, "shade: out of memory"); return DAYBAKE_E_NOMEM; }
   daybake_status s = shade_scene(a, sc, err);
   daybake_frame_options fo;
@@ -182,7 +182,7 @@ static daybake_status shade_render(const shade_args *a, daybake_frame_context **
   fo.threads = a->threads;
   fo.notice = shade_notice;
   if (s == DAYBAKE_OK) s = daybake_frame_context_create(sc, &fo, ctx, err);
-  free(sc);
+  daybake_scene_free(sc);
   if (s != DAYBAKE_OK) {
     if (!strncmp(err->message, "terrain.cell_size:", 18)) {
       char m[sizeof err->message + 64];

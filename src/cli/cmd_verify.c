@@ -28,6 +28,32 @@ static void verify_usage(FILE *f) {
         f);
 }
 
+/* What verify found, and the exit code: 0 all match (3 when the bake did not finish, unless
+ * allowed), 1 some differ or are missing, 2 the manifest cannot be read. */
+static int verify_print(const char *manifest, daybake_status s, const daybake_verify_report *r, const daybake_error *err,
+                        int quiet, int allow_incomplete) {
+  if (s != DAYBAKE_OK && s != DAYBAKE_E_MISMATCH) {
+    cli_error("verify: %s", err->message);
+    return 2;
+  }
+  int frames = daybake_verify_report_frames(r), checked = daybake_verify_report_checked(r);
+  int complete = daybake_verify_report_complete(r);
+  if (s == DAYBAKE_OK) {
+    if (!quiet) {
+      printf("%s: all %d frame files match", manifest, checked);
+      if (checked != frames) printf(" (%d listed frames have no file of their own)", frames - checked);
+      if (!complete) printf("; the manifest says the bake did not finish (\"complete\": false)");
+      putchar('\n');
+    }
+    return complete || allow_incomplete ? 0 : 3;
+  }
+  if (!quiet)
+    printf("%s: %d of %d frames differ, %d missing or unreadable:\n", manifest, daybake_verify_report_mismatched(r),
+           frames, daybake_verify_report_missing(r));
+  fputs(daybake_verify_report_details(r), stdout); /* "INDEX FILE: why", one line per frame */
+  return 1;
+}
+
 int cmd_verify(int argc, char **argv) {
   const char *manifest = NULL;
   int quiet = 0, allow_incomplete = 0;
@@ -55,24 +81,11 @@ int cmd_verify(int argc, char **argv) {
   }
   if (!manifest) { verify_usage(stderr); return 2; }
 
-  daybake_verify_report report;
+  daybake_verify_report *report = daybake_verify_report_create();
+  if (!report) { cli_error("verify: out of memory"); return 1; }
   daybake_error err = {0};
-  daybake_status s = daybake_verify_with(manifest, &vo, &report, &err);
-  if (s != DAYBAKE_OK && s != DAYBAKE_E_MISMATCH) {
-    cli_error("verify: %s", err.message);
-    return 2;
-  }
-  if (s == DAYBAKE_OK) {
-    if (!quiet) {
-      printf("%s: all %d frame files match", manifest, report.checked);
-      if (report.checked != report.frames) printf(" (%d listed frames have no file of their own)", report.frames - report.checked);
-      if (!report.complete) printf("; the manifest says the bake did not finish (\"complete\": false)");
-      putchar('\n');
-    }
-    return report.complete || allow_incomplete ? 0 : 3;
-  }
-  if (!quiet) printf("%s: %d of %d frames differ, %d missing or unreadable:\n", manifest, report.mismatched,
-                     report.frames, report.missing);
-  fputs(report.details, stdout); /* "INDEX FILE: why", one line per frame */
-  return 1;
+  daybake_status s = daybake_verify_with(manifest, &vo, report, &err);
+  int rc = verify_print(manifest, s, report, &err, quiet, allow_incomplete);
+  daybake_verify_report_free(report);
+  return rc;
 }

@@ -179,3 +179,13 @@ daybake_status daybake_verify_with(const char *manifest_path, const daybake_veri
                    report->mismatched, report->frames, report->missing);
   return DAYBAKE_OK;
 }
+
+daybake_verify_report *daybake_verify_report_create(void) { return calloc(1, sizeof(daybake_verify_report)); }
+void daybake_verify_report_free(daybake_verify_report *report) { free(report); }
+int daybake_verify_report_frames(const daybake_verify_report *r) { return r->frames; }
+int daybake_verify_report_checked(const daybake_verify_report *r) { return r->checked; }
+int daybake_verify_report_mismatched(const daybake_verify_report *r) { return r->mismatched; }
+int daybake_verify_report_missing(const daybake_verify_report *r) { return r->missing; }
+int daybake_verify_report_complete(const daybake_verify_report *r) { return r->complete; }
+const char *daybake_verify_report_bad(const daybake_verify_report *r) { return r->bad; }
+const char *daybake_verify_report_details(const daybake_verify_report *r) { return r->details; }

@@ -4,6 +4,7 @@
 #define DAYBAKE_SCENE_BAKE_INTERNAL_H
 
 #include "daybake/scene.h"
+#include "scene/scene_internal.h"
 #include "daybake/encode.h"
 #include "daybake/terrain.h"
 

@@ -14,6 +14,7 @@
 
 #include "core/internal.h"
 #include "daybake/scene.h"
+#include "scene/scene_internal.h"
 #include "scene/default_scene.h"
 
 typedef enum key_type {
@@ -22,8 +23,11 @@ typedef enum key_type {
   K_INT_FULL /* an int, or `full` for 0 */
 } key_type;
 
+/* The text half of daybake_scene_key; its bounds come from min and max below. */
+typedef struct key_text { const char *section, *key, *type, *default_value, *unit, *doc; } key_text;
+
 typedef struct key_def {
-  daybake_scene_key pub;
+  key_text pub;
   key_type type;
   size_t offset, size; /* field in daybake_scene */
   double min, max;     /* numeric bounds (inclusive) */
@@ -103,7 +107,13 @@ _Static_assert(sizeof keys / sizeof keys[0] <= 128, "daybake_scene.given holds 1
 
 const daybake_scene_key *daybake_scene_keys(int *count) {
   static daybake_scene_key pub[sizeof keys / sizeof keys[0]];
-  for (int i = 0; i < NKEYS; i++) pub[i] = keys[i].pub;
+  for (int i = 0; i < NKEYS; i++) {
+    const key_text *t = &keys[i].pub;
+    pub[i] = (daybake_scene_key){t->section, t->key, t->type, t->default_value, t->unit, t->doc, 0, 0, 0};
+    pub[i].bounded = keys[i].min != 0 || keys[i].max != 0;
+    pub[i].min = keys[i].min;
+    pub[i].max = keys[i].max;
+  }
   if (count) *count = NKEYS;
   return pub;
 }
@@ -565,6 +575,56 @@ daybake_status daybake_scene_validate(const daybake_scene *sc, daybake_error *er
   return DAYBAKE_OK;
 }
 
+/* A symbol: quoted in JSON, bare in the text daybake_scene_set takes. */
+static void put_symbol(db_buf *b, int json, const char *v) {
+  if (json) db_buf_json_string(b, v);
+  else db_buf_puts(b, v);
+}
+
+/* Key k's value, as a JSON value (the manifest's scene) or as --set text (daybake_scene_get). */
+static void put_value(db_buf *b, const daybake_scene *sc, const key_def *k, int json) {
+  const char *field = (const char *)sc + k->offset;
+  char tmp[64];
+  switch (k->type) {
+  case K_STR: case K_PATH_PRESET: case K_PATH_OUT: put_symbol(b, json, field); break;
+  case K_DOUBLE:
+    db_buf_printf(b, "%.17g", *(const double *)field);
+    break;
+  case K_NUM_AUTO:
+    if (isnan(*(const double *)field)) put_symbol(b, json, "auto");
+    else db_buf_printf(b, "%.17g", *(const double *)field);
+    break;
+  case K_INT: case K_INT_FULL: case K_BOOL: case K_NODATA_MODE:
+    if (k->type == K_BOOL) db_buf_puts(b, *(const int *)field ? "true" : "false");
+    else if (k->type == K_NODATA_MODE) put_symbol(b, json, *(const int *)field ? "hole" : "fill");
+    else db_buf_printf(b, "%d", *(const int *)field);
+    break;
+  case K_I64: db_buf_printf(b, "%lld", (long long)*(const int64_t *)field); break;
+  case K_U64: db_buf_printf(b, "%llu", (unsigned long long)*(const uint64_t *)field); break;
+  case K_SWITCH: {
+    daybake_switch v = *(const daybake_switch *)field;
+    if (v == DAYBAKE_AUTO) put_symbol(b, json, "auto");
+    else db_buf_puts(b, v == DAYBAKE_ON ? "true" : "false");
+    break;
+  }
+  case K_COLOR: {
+    const double *c = (const double *)field;
+    if (json) db_buf_printf(b, "[%.9g, %.9g, %.9g]", c[0], c[1], c[2]);
+    else db_buf_printf(b, "%.17g,%.17g,%.17g", c[0], c[1], c[2]);
+    break;
+  }
+  case K_METHOD: put_symbol(b, json, daybake_method_name(*(const daybake_method *)field)); break;
+  case K_EDGE: put_symbol(b, json, daybake_edge_name(*(const daybake_edge *)field)); break;
+  case K_NORMALS: put_symbol(b, json, *(const daybake_normal_alg *)field == DAYBAKE_NORMAL_HORN ? "horn" : "central"); break;
+  case K_SUNMODE: put_symbol(b, json, *(const daybake_sun_mode *)field == DAYBAKE_SUN_KEYFRAMES ? "keyframes" : "astronomical"); break;
+  case K_SKY: put_symbol(b, json, *(const daybake_sky_mode *)field == DAYBAKE_SKY_SVF ? "svf" : "constant"); break;
+  case K_NODATA:
+    if (sc->terrain.has_nodata) { snprintf(tmp, sizeof tmp, "%.17g", sc->terrain.nodata); db_buf_puts(b, tmp); }
+    else put_symbol(b, json, "none");
+    break;
+  }
+}
+
 char *daybake_scene_to_json(const daybake_scene *sc) {
   db_buf b = {0};
   db_buf_puts(&b, "{");
@@ -580,46 +640,68 @@ char *daybake_scene_to_json(const daybake_scene *sc) {
       db_buf_puts(&b, ", ");
     }
     db_buf_printf(&b, "\"%s\": ", k->pub.key);
-    const char *field = (const char *)sc + k->offset;
-    char tmp[64];
-    switch (k->type) {
-    case K_STR: case K_PATH_PRESET: case K_PATH_OUT: db_buf_json_string(&b, field); break;
-    case K_DOUBLE:
-      db_buf_printf(&b, "%.17g", *(const double *)field);
-      break;
-    case K_NUM_AUTO:
-      if (isnan(*(const double *)field)) db_buf_puts(&b, "\"auto\"");
-      else db_buf_printf(&b, "%.17g", *(const double *)field);
-      break;
-    case K_INT: case K_INT_FULL: case K_BOOL: case K_NODATA_MODE:
-      if (k->type == K_BOOL) db_buf_puts(&b, *(const int *)field ? "true" : "false");
-      else if (k->type == K_NODATA_MODE) db_buf_puts(&b, *(const int *)field ? "\"hole\"" : "\"fill\"");
-      else db_buf_printf(&b, "%d", *(const int *)field);
-      break;
-    case K_I64: db_buf_printf(&b, "%lld", (long long)*(const int64_t *)field); break;
-    case K_U64: db_buf_printf(&b, "%llu", (unsigned long long)*(const uint64_t *)field); break;
-    case K_SWITCH: {
-      daybake_switch s = *(const daybake_switch *)field;
-      db_buf_puts(&b, s == DAYBAKE_AUTO ? "\"auto\"" : s == DAYBAKE_ON ? "true" : "false");
-      break;
-    }
-    case K_COLOR: {
-      const double *c = (const double *)field;
-      db_buf_printf(&b, "[%.9g, %.9g, %.9g]", c[0], c[1], c[2]);
-      break;
-    }
-    case K_METHOD: db_buf_json_string(&b, daybake_method_name(*(const daybake_method *)field)); break;
-    case K_EDGE: db_buf_json_string(&b, daybake_edge_name(*(const daybake_edge *)field)); break;
-    case K_NORMALS: db_buf_puts(&b, *(const daybake_normal_alg *)field == DAYBAKE_NORMAL_HORN ? "\"horn\"" : "\"central\""); break;
-    case K_SUNMODE: db_buf_puts(&b, *(const daybake_sun_mode *)field == DAYBAKE_SUN_KEYFRAMES ? "\"keyframes\"" : "\"astronomical\""); break;
-    case K_SKY: db_buf_puts(&b, *(const daybake_sky_mode *)field == DAYBAKE_SKY_SVF ? "\"svf\"" : "\"constant\""); break;
-    case K_NODATA:
-      if (sc->terrain.has_nodata) { snprintf(tmp, sizeof tmp, "%.17g", sc->terrain.nodata); db_buf_puts(&b, tmp); }
-      else db_buf_puts(&b, "\"none\"");
-      break;
-    }
+    put_value(&b, sc, k, 1);
   }
   db_buf_puts(&b, "}}");
   if (b.failed) { db_buf_free(&b); return NULL; }
   return b.data;
+}
+
+daybake_scene *daybake_scene_create(void) {
+  daybake_scene *sc = malloc(sizeof *sc);
+  if (sc) daybake_scene_init(sc);
+  return sc;
+}
+
+void daybake_scene_free(daybake_scene *scene) { free(scene); }
+
+void daybake_scene_copy(daybake_scene *dst, const daybake_scene *src) { *dst = *src; }
+
+const char *daybake_scene_name(const daybake_scene *scene) { return scene->name; }
+
+/* "section.key" split and looked up; NULL with err filled for an unknown key. */
+static const key_def *find_dotted(const char *name, daybake_error *err) {
+  const char *dot = name ? strchr(name, '.') : NULL;
+  char section[64];
+  if (!dot || (size_t)(dot - name) >= sizeof section) {
+    db_fail(err, DAYBAKE_E_INVALID, "'%s' is not section.key", name ? name : "(null)");
+    return NULL;
+  }
+  memcpy(section, name, (size_t)(dot - name));
+  section[dot - name] = 0;
+  const key_def *k = find_key(section, dot + 1);
+  if (!k) db_fail(err, DAYBAKE_E_INVALID, "%s: unknown key (daybake bake --keys lists them)", name);
+  return k;
+}
+
+daybake_status daybake_scene_get(const daybake_scene *scene, const char *key, char *value, size_t size,
+                                 daybake_error *err) {
+  if (value && size) value[0] = 0;
+  const key_def *k = find_dotted(key, err);
+  if (!k) return DAYBAKE_E_INVALID;
+  db_buf b = {0};
+  put_value(&b, scene, k, 0);
+  if (b.failed) { db_buf_free(&b); return db_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory", key); }
+  const char *text = b.data ? b.data : "";
+  size_t n = strlen(text);
+  daybake_status s = DAYBAKE_OK;
+  if (!value || n >= size) s = db_fail(err, DAYBAKE_E_INVALID, "%s: its value is %zu bytes, more than %zu", key, n, size ? size - 1 : 0);
+  else memcpy(value, text, n + 1);
+  db_buf_free(&b);
+  return s;
+}
+
+daybake_status daybake_scene_get_number(const daybake_scene *scene, const char *key, double *value,
+                                        daybake_error *err) {
+  const key_def *k = find_dotted(key, err);
+  if (!k) return DAYBAKE_E_INVALID;
+  const char *field = (const char *)scene + k->offset;
+  switch (k->type) {
+  case K_DOUBLE: case K_NUM_AUTO: *value = *(const double *)field; return DAYBAKE_OK;
+  case K_INT: case K_INT_FULL: *value = *(const int *)field; return DAYBAKE_OK;
+  case K_I64: *value = (double)*(const int64_t *)field; return DAYBAKE_OK;
+  case K_U64: *value = (double)*(const uint64_t *)field; return DAYBAKE_OK;
+  case K_NODATA: *value = scene->terrain.has_nodata ? scene->terrain.nodata : NAN; return DAYBAKE_OK;
+  default: return db_fail(err, DAYBAKE_E_INVALID, "%s: not a number key (%s)", key, k->pub.type);
+  }
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "daybake/daybake.h"
+#include "scene/scene_internal.h"
 #include "encode/json_reader.h"
 #include "fuzz_common.h"
 

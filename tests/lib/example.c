@@ -1,7 +1,7 @@
 /* A program outside daybake's tree that uses the installed library through its public headers
- * only: one shaded frame of a generated terrain, then a two-frame bake of the built-in scene,
- * verified. Built by tests/lib/install.sh with pkg-config and with find_package; the README's
- * "Library API" section shows it. Usage: example OUTPUT_FOLDER */
+ * only: one frame of a scene rendered with the frame path (the bake's own), then a two-frame bake
+ * of the same scene, verified. Built by tests/lib/install.sh with pkg-config and with
+ * find_package; the README's "Library API" section shows it. Usage: example OUTPUT_FOLDER */
 #include <daybake/daybake.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,53 +16,54 @@ int main(int argc, char **argv) {
   daybake_error err;
   printf("daybake %s (headers %s)\n", daybake_version(), DAYBAKE_VERSION_TEXT);
 
-  /* One frame: cast shadow times the slope term, for a sun in the south-east at 20 degrees. */
-  daybake_terrain_options topt;
-  daybake_terrain_options_default(&topt);
-  topt.cell_size = 10;
-  topt.height_scale = 400;
-  daybake_heightmap hm;
-  if (daybake_heightmap_generate(128, 128, 7, &topt, &hm, &err) != DAYBAKE_OK) return fail("terrain", &err);
-  daybake_trace_options opt;
-  daybake_trace_options_default(&opt);
-  daybake_tracer *tracer;
-  if (daybake_tracer_create(&hm, &opt, &tracer, &err) != DAYBAKE_OK) return fail("tracer", &err);
-  size_t n = (size_t)hm.width * (size_t)hm.height;
-  float *vis = malloc(n * sizeof *vis), *slope = malloc(n * sizeof *slope);
-  if (!vis || !slope) return 1;
-  if (daybake_tracer_shadow(tracer, 135.0, 20.0, vis, &err) != DAYBAKE_OK) return fail("shadow", &err);
-  if (daybake_slope(&hm, DAYBAKE_NORMAL_CENTRAL, opt.edge, 135.0, 20.0, slope, &err) != DAYBAKE_OK)
-    return fail("slope", &err);
-  size_t shadowed = 0;
-  double light = 0;
-  for (size_t k = 0; k < n; k++) {
-    shadowed += vis[k] == 0.0f;
-    light += vis[k] * slope[k];
-  }
-  printf("frame: %zu of %zu samples in cast shadow, mean direct light %.4f\n", shadowed, n, light / n);
-  free(vis);
-  free(slope);
-  daybake_tracer_destroy(tracer);
-  daybake_heightmap_free(&hm);
-
-  /* Two frames of the built-in scene on a small map, written to OUTPUT_FOLDER and verified. */
-  daybake_scene *scene = malloc(sizeof *scene);
+  /* The built-in scene on a small generated map, two frames, no video or texture array. */
+  daybake_scene *scene = daybake_scene_create();
   if (!scene) return 1;
   const char *sets[] = {"terrain.size=64", "sun.start=10:00", "sun.end=12:00", "sun.step=120",
                         "output.video=", "output.texture_array="};
   if (daybake_scene_default(scene, &err) != DAYBAKE_OK) return fail("scene", &err);
   for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++)
     if (daybake_scene_set(scene, sets[i], &err) != DAYBAKE_OK) return fail(sets[i], &err);
+  char method[32];
+  if (daybake_scene_get(scene, "light.method", method, sizeof method, &err) != DAYBAKE_OK) return fail("get", &err);
+
+  /* One frame: the scene's terrain, models and tracer, rendered for the sun at 11:00 local. */
+  daybake_frame_context *ctx;
+  if (daybake_frame_context_create(scene, NULL, &ctx, &err) != DAYBAKE_OK) return fail("frame context", &err);
+  int count;
+  const daybake_sun_frame *day = daybake_frame_context_frames(ctx, &count);
+  size_t n = (size_t)daybake_frame_context_width(ctx) * (size_t)daybake_frame_context_height(ctx);
+  int channels = daybake_frame_context_channels(ctx);
+  float *lightmap = malloc(n * (size_t)channels * sizeof *lightmap), *vis = malloc(n * sizeof *vis);
+  if (!lightmap || !vis) return 1;
+  daybake_sun_position sun;
+  if (daybake_frame_context_sun_at(ctx, day[0].utc + 3600, &sun, &err) != DAYBAKE_OK) return fail("sun", &err);
+  daybake_frame_buffers buf = {lightmap, vis, NULL};
+  if (daybake_frame_render(ctx, &sun, &buf, NULL, &err) != DAYBAKE_OK) return fail("render", &err);
+  size_t shadowed = 0;
+  double light = 0;
+  for (size_t k = 0; k < n; k++) {
+    shadowed += vis[k] == 0.0f;
+    light += lightmap[k * (size_t)channels];
+  }
+  printf("frame (%s, sun at %.1f deg): %zu of %zu samples in cast shadow, mean light %.4f\n", method,
+         sun.elevation_deg, shadowed, n, light / n);
+  free(lightmap);
+  free(vis);
+  daybake_frame_context_free(ctx);
+
+  /* The two frames baked to OUTPUT_FOLDER and verified. */
   daybake_bake_options bopt;
   daybake_bake_options_default(&bopt);
   bopt.out_dir = argv[1];
   daybake_bake_result result;
   if (daybake_bake(scene, &bopt, &result, &err) != DAYBAKE_OK) return fail("bake", &err);
-  daybake_verify_report *report = malloc(sizeof *report);
+  daybake_verify_report *report = daybake_verify_report_create();
   if (!report) return 1;
   if (daybake_verify(result.manifest, report, &err) != DAYBAKE_OK) return fail("verify", &err);
-  printf("bake: %d frames written, %d verified (%s)\n", result.frames_written, report->checked, result.manifest);
-  free(report);
-  free(scene);
+  printf("bake: %d frames written, %d verified (%s)\n", result.frames_written, daybake_verify_report_checked(report),
+         result.manifest);
+  daybake_verify_report_free(report);
+  daybake_scene_free(scene);
   return result.frames_written == 2 ? 0 : 1;
 }

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 
 #include "daybake/daybake.h"
+#include "scene/scene_internal.h"
 #include "test.h"
 
 static int json_balanced(const char *s) {
@@ -104,9 +105,57 @@ static void parser_rules(void) {
   CHECK(sc.sun.frames == 12);
 }
 
+/* The public accessors of the opaque scene: every key's text value set back gives the same
+ * scene, numbers and bounds are those of the key table, unknown keys are errors naming them. */
+static void check_accessors(void) {
+  daybake_error err = {0};
+  daybake_scene *a = daybake_scene_create(), *b = daybake_scene_create();
+  CHECK(a && b);
+  if (!a || !b) return;
+  CHECK_OK(daybake_scene_load(a, DAYBAKE_SOURCE_DIR "/presets/montblanc.ini", &err), &err);
+  CHECK_OK(daybake_scene_set(a, "terrain.nodata=-32768", &err), &err);
+  CHECK_OK(daybake_scene_set(a, "light.soft=true", &err), &err);
+  CHECK(strcmp(daybake_scene_name(a), "montblanc") == 0);
+  daybake_scene_init(b);
+  int n;
+  const daybake_scene_key *keys = daybake_scene_keys(&n);
+  for (int i = 0; i < n; i++) {
+    char key[128], value[4096], set[4300];
+    snprintf(key, sizeof key, "%s.%s", keys[i].section, keys[i].key);
+    CHECK_MSG(daybake_scene_get(a, key, value, sizeof value, &err) == DAYBAKE_OK, "%s: %s", key, err.message);
+    snprintf(set, sizeof set, "%s=%s", key, value);
+    if (strcmp(key, "output.dir") || value[0]) /* "" = output/<preset name>, resolved at bake time */
+      CHECK_MSG(daybake_scene_set(b, set, &err) == DAYBAKE_OK, "%s: %s", set, err.message);
+  }
+  char *ja = daybake_scene_to_json(a), *jb = daybake_scene_to_json(b);
+  /* the names differ (b has no preset); everything after them is the same */
+  CHECK(ja && jb && strcmp(strchr(ja, ','), strchr(jb, ',')) == 0);
+  free(ja);
+  free(jb);
+  char v[8];
+  CHECK(daybake_scene_get(a, "light.sun_colour", v, sizeof v, &err) == DAYBAKE_E_INVALID && strstr(err.message, "light.sun_colour"));
+  CHECK(daybake_scene_get(a, "terrain.heightmap", v, sizeof v, &err) == DAYBAKE_E_INVALID); /* longer than 7 bytes */
+  double x;
+  CHECK(daybake_scene_get_number(a, "sun.site_elevation", &x, &err) == DAYBAKE_OK && x == 2500);
+  CHECK(daybake_scene_get_number(a, "terrain.nodata", &x, &err) == DAYBAKE_OK && x == -32768);
+  CHECK(daybake_scene_get_number(a, "terrain.north_offset", &x, &err) == DAYBAKE_OK && isnan(x)); /* auto */
+  CHECK(daybake_scene_get_number(a, "light.method", &x, &err) == DAYBAKE_E_INVALID);
+  int bounded_size = 0, unbounded_method = 0;
+  for (int i = 0; i < n; i++) {
+    if (!strcmp(keys[i].key, "size") && keys[i].bounded && keys[i].min == 1 && keys[i].max == 65536) bounded_size = 1;
+    if (!strcmp(keys[i].key, "method") && !keys[i].bounded) unbounded_method = 1;
+  }
+  CHECK(bounded_size && unbounded_method);
+  daybake_scene_copy(b, a);
+  CHECK(daybake_scene_key_given(b, "light", "soft") && strcmp(daybake_scene_name(b), "montblanc") == 0);
+  daybake_scene_free(a);
+  daybake_scene_free(b);
+}
+
 int main(void) {
   daybake_error err = {0};
   daybake_scene sc;
+  check_accessors();
 
   /* Every key's documented default is accepted by its own parser. */
   int n;
