@@ -1,5 +1,19 @@
 /* daybake: time-of-day lightmap sequences for heightmap terrain.
- * The public C API, one header per pipeline stage; include this one to get them all. */
+ * The public C API, one header per pipeline stage; include this one to get them all.
+ *
+ * What a host may rely on (the ABI of one major version, libdaybake.so.MAJOR):
+ * - Opaque types (daybake_scene, daybake_frame_context, daybake_tracer, daybake_sink,
+ *   daybake_manifest, daybake_verify_report, daybake_color_config) are made and freed by the
+ *   library; their size and contents are not part of the ABI, and new preset keys or report
+ *   fields never change a struct a host compiled against.
+ * - Structs the host allocates (the *_options, daybake_bake_result, daybake_frame_buffers,
+ *   daybake_frame_stats, daybake_heightmap, daybake_error, daybake_scene_key) keep their size and
+ *   layout within a major version; a field is added only with a new major version. Fill options
+ *   with their *_default function first, so that a rebuild against a new major version keeps
+ *   today's behaviour.
+ * - The library never prints, never exits and changes no process-wide state; every fallible call
+ *   returns a daybake_status and fills an optional daybake_error. Same inputs give the same bytes
+ *   whatever the thread counts. */
 #ifndef DAYBAKE_H
 #define DAYBAKE_H
 

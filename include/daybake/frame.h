@@ -26,8 +26,8 @@ extern "C" {
 /* Opaque: made by daybake_frame_context_create, freed by daybake_frame_context_free. */
 typedef struct daybake_frame_context daybake_frame_context;
 
-/* Fill with daybake_frame_options_default and then set what you need: fields are added at the
- * end in later versions, and a zeroed field always means the default. */
+/* Fill with daybake_frame_options_default and then set what you need (a zeroed field means the
+ * default). */
 typedef struct daybake_frame_options {
   int threads;                /* threads of the set-up (sky view, horizon precompute) and of each
                                  render call; 0 = OpenMP's default for the calling thread. The
