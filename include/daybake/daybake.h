@@ -1,7 +1,20 @@
 /* daybake: time-of-day lightmap sequences for heightmap terrain.
  * The public C API, one header per pipeline stage; include this one to get them all.
  *
- * What a host may rely on:
+ * What a host may rely on (the ABI of one major version, libdaybake.so.MAJOR):
+ * - Opaque types (daybake_scene, daybake_frame_context, daybake_tracer, daybake_sink,
+ *   daybake_manifest, daybake_verify_report, daybake_color_config) are made and freed by the
+ *   library; their size and contents are not part of the ABI, and new preset keys or report
+ *   fields never change a struct a host compiled against.
+ * - Structs the host allocates (the *_options, daybake_bake_result, daybake_frame_buffers,
+ *   daybake_frame_stats, daybake_heightmap, daybake_error, daybake_scene_key) keep their size and
+ *   layout within a major version; a field is added only with a new major version. Fill options
+ *   with their *_default function first, so that a rebuild against a new major version keeps
+ *   today's behaviour.
+ * - The library never prints, never exits and changes no process-wide state (one exception, $TZ,
+ *   below); every fallible call
+ *   returns a daybake_status and fills an optional daybake_error. Same inputs give the same bytes
+ *   whatever the thread counts.
  * - Threads: calls on different objects may run on different threads at once; one tracer may
  *   serve daybake_tracer_shadow from several threads; a sink or manifest is used by one thread
  *   at a time. Thread counts are per call (daybake_trace_options.threads,
@@ -17,10 +30,8 @@
  *   environment or calling localtime at that moment races with it (glibc's setenv is not
  *   thread-safe). A fixed offset ("+02:00", "UTC") never touches $TZ.
  * - Read, never written: $OCIO (the colour config), $DAYBAKE_DATA_DIR (the shipped data), $TZDIR.
- * - The library never prints, never exits, and never installs a signal handler; a bake is
- *   cancelled through daybake_bake_options' cancel flag.
- * - Structs the caller allocates (options, results) may grow fields at the end in a minor
- *   version; set them with the *_default functions first. */
+ * - A bake is cancelled through daybake_bake_options' cancel flag; no signal handler is installed.
+ */
 #ifndef DAYBAKE_H
 #define DAYBAKE_H
 
@@ -33,5 +44,6 @@
 #include "daybake/encode.h"
 #include "daybake/video.h"
 #include "daybake/scene.h"
+#include "daybake/frame.h"
 
 #endif

@@ -94,6 +94,31 @@ typedef struct daybake_raster_geo {
 
 /* ---- Image sequence (OpenImageIO; TIFF through GDAL) ---- */
 
+/* One image written on its own (what `daybake shade` writes), outside any sink. */
+typedef struct daybake_image_attr {
+  const char *name;     /* e.g. "daybake:layer" */
+  const char *text;     /* a text attribute, or NULL for the number */
+  double number;        /* a float attribute when text is NULL */
+} daybake_image_attr;
+
+typedef struct daybake_image_write_options {
+  int bits;             /* PNG/TIFF 8 or 16 (unsigned, values in [0, 1] rounded); EXR 16 (half)
+                           or 32 (float, zip-compressed); 0 = 16 for PNG/TIFF, 32 for EXR */
+  const daybake_image_attr *attrs;
+  int nattrs;
+  const daybake_raster_geo *geo; /* NULL, or georeferencing (TIFF only) */
+  int make_folders;     /* 1: create the missing folders of path; 0: a missing folder is an error */
+} daybake_image_write_options;
+
+/* Writes width x height x channels (1, 3 or 4, interleaved) float samples to `path` as data (no
+ * colour transform), the format from its extension (.png, .tif/.tiff, .exr): written to a temp
+ * file beside it and renamed, so `path` is the whole new image or untouched. opt NULL = defaults. */
+daybake_status daybake_image_write(const char *path, const float *pixels, int width, int height, int channels,
+                                   const daybake_image_write_options *opt, daybake_error *err);
+
+/* Writes `size` bytes to `path` the same way (temp file beside it, renamed): a report or a table. */
+daybake_status daybake_file_write(const char *path, const void *data, size_t size, daybake_error *err);
+
 typedef struct daybake_image_options {
   const char *dir;           /* output folder; the pattern is relative to it */
   const char *pattern;       /* printf pattern with one %d for the frame index, e.g.
@@ -180,17 +205,22 @@ void daybake_manifest_discard(daybake_manifest *m);
 /* Final rewrite with "complete": complete. Frees m. */
 daybake_status daybake_manifest_close(daybake_manifest *m, int complete, daybake_error *err);
 
-typedef struct daybake_verify_report {
-  int frames;                /* frames listed */
-  int mismatched;            /* frames whose file decodes to another checksum */
-  int missing;               /* frames whose file is missing or unreadable */
-  char bad[4096];            /* comma-separated "index:file" of mismatched/missing frames */
-  /* The same frames one per line, "INDEX FILE: checksum differs" or "INDEX FILE: missing or
-   * unreadable (REASON)", for people; cut with a last line "..." when it does not fit. */
-  char details[16384];
-  int checked;               /* frames that have a file and a checksum (the others are not decoded) */
-  int complete;              /* the manifest's "complete": 1 true, 0 false or absent */
-} daybake_verify_report;
+/* What verify found, behind accessors (opaque: its lists may grow without changing the ABI).
+ * daybake_verify_report_create makes an empty one; daybake_verify fills it. */
+typedef struct daybake_verify_report daybake_verify_report;
+daybake_verify_report *daybake_verify_report_create(void); /* NULL when out of memory */
+void daybake_verify_report_free(daybake_verify_report *report);
+int daybake_verify_report_frames(const daybake_verify_report *report);     /* frames listed */
+int daybake_verify_report_checked(const daybake_verify_report *report);    /* frames with a file and a checksum
+                                                                              (the others are not decoded) */
+int daybake_verify_report_mismatched(const daybake_verify_report *report); /* decode to another checksum */
+int daybake_verify_report_missing(const daybake_verify_report *report);    /* missing or unreadable */
+int daybake_verify_report_complete(const daybake_verify_report *report);   /* the manifest's "complete" */
+/* Comma-separated "index:file" of the mismatched and missing frames. */
+const char *daybake_verify_report_bad(const daybake_verify_report *report);
+/* The same frames one per line, "INDEX FILE: checksum differs" or "INDEX FILE: missing or
+ * unreadable (REASON)", for people; cut with a last line "..." when long. */
+const char *daybake_verify_report_details(const daybake_verify_report *report);
 
 typedef struct daybake_verify_options {
   int allow_outside;           /* 1: frame files may be absolute, contain "..", be symlinks or lie

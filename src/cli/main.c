@@ -7,8 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/commands.h"
-#include "core/internal.h"
+#include "commands.h"
 #include "daybake/error.h"
 #include "daybake/video.h"
 
@@ -21,7 +20,7 @@ void cli_error(const char *fmt, ...) {
   va_end(ap);
 }
 
-int cli_parse_double(const char *text, double *out) { return text ? db_parse_decimal(text, out) : -1; }
+int cli_parse_double(const char *text, double *out) { return daybake_parse_decimal(text, out); }
 
 int cli_parse_int(const char *text, int *out) {
   if (!text || !*text) return -1;

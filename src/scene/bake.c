@@ -21,10 +21,9 @@
 #include "daybake/scene.h"
 #include "daybake/video.h"
 #include "scene/bake_internal.h"
+#include "scene/frame_internal.h"
 #include "scene/pipeline.h"
-#include "scene/lightmap.h"
 #include "scene/sun_hours.h"
-#include "trace/trace_internal.h"
 
 #define EARTH_RADIUS_M 6371008.8
 #define MAX_SINKS 8
@@ -39,17 +38,6 @@ static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static void notice(const daybake_bake_options *opt, const char *fmt, ...) DB_PRINTF(2, 3);
-static void notice(const daybake_bake_options *opt, const char *fmt, ...) {
-  if (!opt || !opt->notice) return;
-  char buf[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  opt->notice(opt->user, buf);
 }
 
 daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
@@ -276,24 +264,21 @@ typedef struct bake_state {
   daybake_sink *images;            /* also in sinks[]; its records feed the manifest */
   daybake_manifest *manifest;
   daybake_color_config *color;
-  daybake_tracer *tracer;
-  daybake_heightmap hm;
-  daybake_sun_frame *frames;
-  float *svf;
+  daybake_frame_context *fc;       /* terrain, sun path, models, tracer: what every frame needs */
+  const daybake_heightmap *hm;     /* fc's */
+  const daybake_sun_frame *frames;
+  const scene_geo *geo;
   int atlas_cols, atlas_rows;
-  daybake_scene *eff;              /* the scene with the values its heightmap file declares */
-  scene_geo geo;
   sun_hours *sunh;                 /* output.sun_hours / output.irradiation; NULL when neither */
   char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
   out_name named[MAX_SINKS + 4];
   int nnamed;
   daybake_bake_options opt;
-  const daybake_scene *sc;         /* = eff once the georeferencing is resolved */
-  int threads, workers, in_flight;
+  const daybake_scene *sc;         /* fc's: the scene with the values its heightmap file declares */
+  int threads, workers, trace_threads, in_flight;
   int nframes, first, last, count; /* the day's frames; the range baked */
   char suffix[64];                 /* "_A-B" in file names of a --frames range, "" otherwise */
   scene_models models;
-  daybake_trace_options to;
   char dir[DAYBAKE_PATH_MAX];
   char manifest_path[DAYBAKE_PATH_MAX * 2 + 32];
   int writing;                     /* the folder is made: failures go through abort_output */
@@ -303,13 +288,8 @@ typedef struct bake_state {
 
 static void bake_state_free(bake_state *st) {
   for (int i = 0; i < st->nsinks; i++) daybake_sink_free(st->sinks[i]);
-  daybake_tracer_destroy(st->tracer);
   daybake_color_config_free(st->color);
-  daybake_heightmap_free(&st->hm);
-  free(st->frames);
-  free(st->svf);
-  free(st->eff);
-  scene_geo_free(&st->geo);
+  daybake_frame_context_free(st->fc);
   sun_hours_free(st->sunh);
 }
 
@@ -339,7 +319,7 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
   if (!failed) strcpy(st->sunh_json, j.data);
   db_buf_free(&j);
   if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "output.sun_hours: manifest entry too long");
-  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm.width, st->hm.height,
+  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm->width, st->hm->height,
                         &st->sunh, err);
 }
 
@@ -364,8 +344,8 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     vo.colorspace = nonempty(sc->output.video_colorspace);
     vo.overlay = sc->output.overlay;
     vo.max_size = sc->output.video_size;
-    vo.width = st->hm.width; /* the encoder is opened now: a size it refuses fails before any file */
-    vo.height = st->hm.height;
+    vo.width = st->hm->width; /* the encoder is opened now: a size it refuses fails before any file */
+    vo.height = st->hm->height;
     vo.channels = m->channels;
     daybake_sink *v;
     if ((s = daybake_sink_video_open(&vo, &v, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "output.video: ");
@@ -426,7 +406,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.color = st->color;
     io.colorspace = nonempty(sc->output.image_colorspace);
     daybake_raster_geo geo;
-    io.geo = scene_raster_geo(&st->geo, &st->hm, sc->terrain.nodata_hole, &geo);
+    io.geo = scene_raster_geo(st->geo, st->hm, sc->terrain.nodata_hole, &geo);
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "output.images: ");
     if (st->nsinks >= MAX_SINKS) return db_fail(err, DAYBAKE_E_INVALID, "output: too many files");
     st->sinks[st->nsinks++] = st->images;
@@ -517,78 +497,54 @@ static size_t existing_prefix(const char *dir) {
   return 0;
 }
 
-/* Frames of the day and the range to bake (--frames), with the file-name suffix of a range. */
-static daybake_status pick_frames(bake_state *st, daybake_error *err) {
-  char warning[512];
-  daybake_status s = scene_sun_frames(st->sc, st->opt.max_frames, &st->frames, &st->nframes, warning, sizeof warning, err);
+/* Terrain, sun path, models, tracer and sky view: the frame context every frame renders through,
+ * with the threads split between the frames traced at once and the tracer of each. */
+static daybake_status open_frame_context(const daybake_scene *scene_in, bake_state *st, daybake_bake_stats *stats,
+                                         daybake_error *err) {
+  daybake_frame_options fo;
+  daybake_frame_options_default(&fo);
+  fo.threads = st->threads;
+  fo.first_frame = st->opt.first_frame;
+  fo.last_frame = st->opt.last_frame;
+  fo.max_image_samples = st->opt.max_image_samples;
+  fo.max_frames = st->opt.max_frames;
+  fo.notice = st->opt.notice;
+  fo.user = st->opt.user;
+  daybake_status s = daybake_frame_context_create(scene_in, &fo, &st->fc, err);
   if (s != DAYBAKE_OK) return s;
-  if (warning[0]) notice(&st->opt, "warning: %s", warning);
-  if (st->nframes < 1) return db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames");
-  st->first = st->opt.first_frame;
-  st->last = st->opt.last_frame;
-  int ranged = !(st->first < 0 && st->last < 0);
-  if (!ranged) { st->first = 0; st->last = st->nframes - 1; }
-  if (st->first < 0 || st->last < st->first || st->last >= st->nframes)
-    return db_fail(err, DAYBAKE_E_INVALID, "--frames %d:%d: the day has frames 0:%d", st->opt.first_frame,
-                   st->opt.last_frame, st->nframes - 1);
+  st->sc = st->fc->sc;
+  st->models = st->fc->models;
+  st->hm = &st->fc->hm;
+  st->geo = &st->fc->geo;
+  st->frames = st->fc->frames;
+  st->nframes = st->fc->nframes;
+  st->first = st->fc->first;
+  st->last = st->fc->last;
   st->count = st->last - st->first + 1;
-  if (ranged) snprintf(st->suffix, sizeof st->suffix, "_%04d-%04d", st->first, st->last);
-  return DAYBAKE_OK;
-}
-
-static void notice_models(const daybake_bake_options *opt, const scene_models *m) {
-  notice(opt, "refraction %s: %s", m->refraction ? "on" : "off", m->refraction_why);
-  notice(opt, "curvature %s: %s", m->curvature ? "on" : "off", m->curvature_why);
-  notice(opt, "soft shadows %s: %s", m->soft ? "on" : "off", m->soft_why);
-  notice(opt, "atmosphere %s: %s", m->atmosphere ? "on" : "off", m->atmosphere_why);
-  notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
-}
-
-/* Splits the threads between frames and the tracer, then creates the tracer and prepares it for
- * the azimuths of the range's frames that have a sun above the horizon. */
-static daybake_status open_tracer(bake_state *st, daybake_bake_stats *stats, daybake_error *err) {
-  scene_trace_options(st->sc, &st->models, &st->to);
+  if (!(st->opt.first_frame < 0 && st->opt.last_frame < 0))
+    snprintf(st->suffix, sizeof st->suffix, "_%04d-%04d", st->first, st->last);
   bake_pipeline_plan(st->threads, st->count,
-                     (size_t)st->hm.width * (size_t)st->hm.height * (size_t)st->models.channels * sizeof(float),
-                     &st->workers, &st->to.threads, &st->in_flight);
+                     (size_t)st->hm->width * (size_t)st->hm->height * (size_t)st->models.channels * sizeof(float),
+                     &st->workers, &st->trace_threads, &st->in_flight);
+  frame_context_set_render_threads(st->fc, st->trace_threads);
   if (stats) {
     stats->threads = st->threads;
     stats->workers = st->workers;
-    stats->trace_threads = st->to.threads;
+    stats->trace_threads = st->trace_threads;
     stats->in_flight = st->in_flight;
   }
-  daybake_status s = daybake_tracer_create(&st->hm, &st->to, &st->tracer, err);
-  if (s != DAYBAKE_OK) return s;
-  double *az = db_alloc((size_t)st->count, sizeof(double), err);
-  if (!az) return DAYBAKE_E_NOMEM;
-  int naz = 0;
-  for (int i = st->first; i <= st->last; i++)
-    if (st->frames[i].pos.elevation_deg > -DAYBAKE_SUN_RADIUS_DEG)
-      az[naz++] = db_wrap360(st->frames[i].pos.azimuth_deg - st->sc->terrain.north_offset);
-  s = daybake_tracer_prepare(st->tracer, az, naz, err);
-  free(az);
-  if (s != DAYBAKE_OK) return s;
-  if (*daybake_tracer_note(st->tracer)) notice(&st->opt, "%s", daybake_tracer_note(st->tracer));
   return DAYBAKE_OK;
-}
-
-static daybake_status sky_view(bake_state *st, daybake_error *err) {
-  if (!st->models.sky_svf) return DAYBAKE_OK;
-  size_t n = (size_t)st->hm.width * (size_t)st->hm.height;
-  if (!(st->svf = db_alloc(n, sizeof(float), err)))
-    return db_fail_prefix(err, DAYBAKE_E_NOMEM, "sky-view factor for a %d x %d map: ", st->hm.width, st->hm.height);
-  return trace_sky_view_threads(&st->hm, st->sc->terrain.edge, 0, st->threads, st->svf, err);
 }
 
 static daybake_status check_atlas_size(const bake_state *st, daybake_error *err) {
   if (st->atlas_cols <= 0) return DAYBAKE_OK;
-  double samples = (double)st->atlas_cols * st->hm.width * (double)st->atlas_rows * st->hm.height;
+  double samples = (double)st->atlas_cols * st->hm->width * (double)st->atlas_rows * st->hm->height;
   long long limit = st->opt.max_image_samples > 0 ? st->opt.max_image_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   if (samples <= (double)limit) return DAYBAKE_OK;
   return db_fail(err, DAYBAKE_E_INVALID,
                  "output.texture_array: the atlas would be %d x %d frames of %d x %d (%.4g samples), more than the "
                  "image size limit of %lld samples (--max-image-samples)", st->atlas_cols, st->atlas_rows,
-                 st->hm.width, st->hm.height, samples, limit);
+                 st->hm->width, st->hm->height, samples, limit);
 }
 
 /* Everything that can be checked without touching the disk: the scene, frames, terrain, models,
@@ -597,15 +553,8 @@ static daybake_status check_inputs(const daybake_scene *scene_in, bake_state *st
                                    daybake_error *err) {
   daybake_status s;
   /* From here on the scene is the one with the heightmap's declared values filled in. */
-  if ((s = scene_resolve_georef(scene_in, st->eff, &st->geo, st->opt.notice, st->opt.user, err)) != DAYBAKE_OK) return s;
-  st->sc = st->eff;
+  if ((s = open_frame_context(scene_in, st, stats, err)) != DAYBAKE_OK) return s;
   const daybake_scene *sc = st->sc;
-  if ((s = pick_frames(st, err)) != DAYBAKE_OK) return s;
-  if ((s = scene_load_terrain(sc, st->opt.max_image_samples, &st->hm, err)) != DAYBAKE_OK) return s;
-  scene_decide_models(sc, &st->hm, st->frames, st->nframes, &st->models);
-  notice_models(&st->opt, &st->models);
-  if ((s = open_tracer(st, stats, err)) != DAYBAKE_OK) return s;
-  if ((s = sky_view(st, err)) != DAYBAKE_OK) return s;
   if ((s = daybake_color_config_open(nonempty(sc->output.ocio_config), &st->color, err)) != DAYBAKE_OK)
     return db_fail_prefix(err, s, "output.ocio_config: ");
 
@@ -639,11 +588,8 @@ static daybake_status start_output(bake_state *st, daybake_error *err) {
 static daybake_status open_manifest(bake_state *st, daybake_error *err) {
   snprintf(st->manifest_path, sizeof st->manifest_path, "%s/manifest%s.json", st->dir, st->suffix);
   char *scene_json = daybake_scene_to_json(st->sc);
-  char *models_json = scene_models_json(&st->models);
-  if (!scene_json || !models_json) {
-    free(scene_json); free(models_json);
-    return db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
-  }
+  const char *models_json = st->fc->models_json;
+  if (!scene_json) return db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
   daybake_status s = daybake_manifest_open(st->manifest_path, scene_json, &st->manifest, err);
   if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "models", models_json, err);
   if (s == DAYBAKE_OK) {
@@ -660,14 +606,13 @@ static daybake_status open_manifest(bake_state *st, daybake_error *err) {
              st->first, st->last, st->nframes, st->models.channels, daybake_method_name(st->sc->light.method));
     s = daybake_manifest_set(st->manifest, "frames_range", buf, err);
   }
-  if (s == DAYBAKE_OK && st->geo.json) s = daybake_manifest_set(st->manifest, "georef", st->geo.json, err);
+  if (s == DAYBAKE_OK && st->geo->json) s = daybake_manifest_set(st->manifest, "georef", st->geo->json, err);
   if (s == DAYBAKE_OK && st->atlas_cols > 0) {
     char buf[128];
     snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st->atlas_cols, st->atlas_rows);
     s = daybake_manifest_set(st->manifest, "atlas", buf, err);
   }
   free(scene_json);
-  free(models_json);
   return s;
 }
 
@@ -679,9 +624,9 @@ static daybake_status run_frames(bake_state *st, daybake_bake_result *result, do
     snprintf(result->manifest, sizeof result->manifest, "%s", st->manifest_path);
   }
   bake_pipeline pl = {
-    .sc = st->sc, .models = &st->models, .hm = &st->hm, .svf = st->svf, .tracer = st->tracer, .frames = st->frames,
+    .fc = st->fc, .frames = st->frames,
     .first = st->first, .last = st->last, .sinks = st->sinks, .nsinks = st->nsinks, .images = st->images,
-    .manifest = st->manifest, .workers = st->workers, .trace_threads = st->to.threads, .in_flight = st->in_flight,
+    .manifest = st->manifest, .workers = st->workers, .trace_threads = st->trace_threads, .in_flight = st->in_flight,
     .opt = &st->opt, .result = result, .sunh = st->sunh, .day_frames = st->nframes,
   };
   if (stats) stats->load_s = now_s() - t_call;
@@ -698,8 +643,8 @@ static daybake_status write_sun_hours(bake_state *st, daybake_error *err) {
   char span[128];
   snprintf(span, sizeof span, "%s .. %s (%d frames)", st->frames[st->first].utc_text, st->frames[st->last].utc_text,
            st->count);
-  daybake_status s = sun_hours_write(st->sunh, st->hm.holes ? st->hm.h : NULL,
-                                     scene_raster_geo(&st->geo, &st->hm, 0, &geo), span, err);
+  daybake_status s = sun_hours_write(st->sunh, st->hm->holes ? st->hm->h : NULL,
+                                     scene_raster_geo(st->geo, st->hm, 0, &geo), span, err);
   if (s != DAYBAKE_OK) return s;
   return daybake_manifest_set(st->manifest, "sun_hours", st->sunh_json, err);
 }
@@ -733,8 +678,7 @@ static void abort_output(bake_state *st, daybake_error *err) {
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   if (result) memset(result, 0, sizeof *result);
-  daybake_status s = daybake_scene_validate(scene_in, err);
-  if (s != DAYBAKE_OK) return s;
+  daybake_status s;
   double t_call = now_s();
   daybake_bake_stats *stats = result ? &result->stats : NULL;
   bake_state st;
@@ -747,7 +691,6 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
 #else
   st.threads = 1;
 #endif
-  if (!(st.eff = db_alloc(1, sizeof *st.eff, err))) return DAYBAKE_E_NOMEM;
 
   s = check_inputs(scene_in, &st, stats, err);
   /* Output starts here: everything above was checked without touching the disk. */

@@ -164,18 +164,18 @@ static void color_encode_paths(const char *dir) {
   daybake_manifest *m = NULL;
   snprintf(path, sizeof path, "%s/manifest.json", dir);
   BOTH(daybake_manifest_open(path, "{not json", &m, E));
-  daybake_verify_report *rep = calloc(1, sizeof *rep);
+  daybake_verify_report *rep = daybake_verify_report_create();
   snprintf(path, sizeof path, "%s/missing_manifest.json", dir);
   BOTH(daybake_verify(path, rep, E));
   snprintf(path, sizeof path, "%s/bad_manifest.json", dir);
   write_text(path, "{\"frames\": [");
   BOTH(daybake_verify(path, rep, E));
-  free(rep);
+  daybake_verify_report_free(rep);
   daybake_color_config_free(cfg);
 }
 
 static void scene_paths(const char *dir) {
-  daybake_scene *sc = calloc(1, sizeof *sc);
+  daybake_scene *sc = daybake_scene_create();
   daybake_error e;
   char path[4200];
   snprintf(path, sizeof path, "%s/missing.ini", dir);
@@ -219,7 +219,7 @@ static void scene_paths(const char *dir) {
   bo.first_frame = bo.last_frame = -1;
   bo.threads = -1;
   BOTH(daybake_bake(sc, &bo, NULL, E));
-  free(sc);
+  daybake_scene_free(sc);
   CHECK(access(path, F_OK) != 0); /* nothing was written */
 }
 
