@@ -594,7 +594,7 @@ static daybake_status open_manifest(bake_state *st, daybake_error *err) {
   if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "models", models_json, err);
   if (s == DAYBAKE_OK) {
     char buf[512];
-    const daybake_heightmap *hm = &st->hm;
+    const daybake_heightmap *hm = st->hm;
     snprintf(buf, sizeof buf,
              "{\"width\": %d, \"height\": %d, \"dx\": %.10g, \"dy\": %.10g, \"base_m\": %.10g, \"relief_m\": %.10g, \"holes\": %zu}",
              hm->width, hm->height, hm->dx, hm->dy, hm->base, (double)hm->hmax - hm->hmin, hm->holes);
