@@ -387,82 +387,77 @@ typedef struct sf_chunk {
   long next;
 } sf_chunk;
 
-static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const daybake_trace_options *opt,
-                                const trace_sun *sun, float *visibility, daybake_error *err) {
-  const sf_state *st = state;
-  if (!isfinite(sun->tan_el)) {
-    trace_visibility_all_lit(hm, visibility);
-    return DAYBAKE_OK;
-  }
+/* What every line of one frame shares: the frame's geometry and constants, the line buffers and
+ * the output. Filled once by sf_shadow, read by the per-line steps below. */
+typedef struct sf_ctx {
+  const sf_state *st;
+  const daybake_heightmap *hm;
+  const daybake_trace_options *opt;
+  const trace_sun *sun;
   sweep_geom g;
-  sweep_geom_init(&g, hm, opt->edge, sun->east, sun->south, sun->tan_el, opt->earth_radius_eff_m);
-  const int nn = g.nn, nm = g.nm, W = hm->width;
-  const daybake_edge edge = opt->edge;
-  const int soft = opt->soft;
-  const double el_deg = sun->elevation_deg, r_deg = opt->sun_radius_deg;
-  const double tan_lo = tan(db_rad(el_deg - r_deg));
-  const double tan_hi = el_deg + r_deg >= 90 ? INFINITY : tan(db_rad(el_deg + r_deg));
-  const double d_max = surf_max_distance(hm, edge, sun->east, sun->south);
-  const int K = SF_NEAR_STEPS;
   sf_frame fr;
-  sf_frame_init(&fr, &g, sun->tan_el, K);
-  const int nslot = K + 1;
-  {
-    const double relief_scale = hm->hmax > hm->hmin ? ((double)hm->hmax - (double)hm->hmin) / 4356.0 : 1.0;
-    fr.tau_a = (float)SF_TAU_SPREAD;
-    fr.d_far = SF_D_FAR;
-    fr.tau_b = (float)(SF_TAU_METRES * relief_scale);
-    fr.tau_c = (float)SF_TAU_BEND;
-    /* The ray's point one step away lies on a sample (on an axis or a diagonal): the far field
-     * is then not interpolated and needs no check. */
-    /* (w rounds to 1 in float where t = 1 - 1e-16 at 45 degrees: the weights are then (0, 0, 1, 0).) */
-    if (fr.w == 0.0f || fr.w == 1.0f) { fr.tau_a = 0.0f; fr.tau_c = 0.0f; fr.tau_b = -1.0f; }
+  int nn, nm, W, soft, isa, nslot;
+  daybake_edge edge;
+  double el_deg, r_deg, tan_lo, tan_hi, d_max;
+  long mv_first, nsteps;
+  const float *heights; /* the rows (y-major) or the transposed heights (x-major) */
+  float *Hr[SF_NEAR_STEPS * 4 + 1], *Dr[SF_NEAR_STEPS * 4 + 1]; /* nslot rings of (H, D) */
+  float *none_h, *zero_d;           /* the line before the first: no surface, D = 0 */
+  float *Vs, *Bv, *Bu, *Bs, *M;     /* scratch visibility; near best, where, slope; marginal flags */
+  float *buf, *ring, *visibility;
+} sf_ctx;
+
+/* The marginal band's constants (see SF_TAU_SPREAD); none where the far point lies on a sample
+ * (on an axis or a diagonal): the far field is then not interpolated and needs no check. (w rounds
+ * to 1 in float where t = 1 - 1e-16 at 45 degrees: the weights are then (0, 0, 1, 0).) */
+static void sf_frame_band(sf_frame *fr, const daybake_heightmap *hm) {
+  const double relief_scale = hm->hmax > hm->hmin ? ((double)hm->hmax - (double)hm->hmin) / 4356.0 : 1.0;
+  fr->tau_a = (float)SF_TAU_SPREAD;
+  fr->d_far = SF_D_FAR;
+  fr->tau_b = (float)(SF_TAU_METRES * relief_scale);
+  fr->tau_c = (float)SF_TAU_BEND;
+  if (fr->w == 0.0f || fr->w == 1.0f) { fr->tau_a = 0.0f; fr->tau_c = 0.0f; fr->tau_b = -1.0f; }
+}
+
+/* The per-line buffers, padded by K + 4 a side: nslot rings of (H, D), the "no surface" line,
+ * scratch V, the near accumulators, the marginal flags and the zero D line. */
+static daybake_status sf_buffers_alloc(sf_ctx *cx, daybake_error *err) {
+  const int K = cx->fr.K, pad = K + 4;
+  const size_t stride = (size_t)cx->nn + 2 * (size_t)pad;
+  cx->nslot = K + 1;
+  cx->buf = db_alloc(stride * (size_t)(2 * cx->nslot + 7), sizeof(float), err);
+  if (!cx->buf) return DAYBAKE_E_NOMEM;
+  for (int q = 0; q < cx->nslot; q++) {
+    cx->Hr[q] = cx->buf + (size_t)(2 * q) * stride + pad;
+    cx->Dr[q] = cx->Hr[q] + stride;
   }
-  const surf_blockmax *bm = &st->bm;
-
-  /* Per line: nslot rings of (H, D); per sample accumulators best, u, slope; V. Padded. */
-  const int pad = K + 4;
-  const size_t stride = (size_t)nn + 2 * (size_t)pad;
-  const int nbuf = 2 * nslot + 7;
-  float *buf = db_alloc(stride * (size_t)nbuf, sizeof(float), err);
-  if (!buf) return DAYBAKE_E_NOMEM;
-  float *Hr[SF_NEAR_STEPS * 4 + 1], *Dr[SF_NEAR_STEPS * 4 + 1];
-  for (int q = 0; q < nslot; q++) { Hr[q] = buf + (size_t)(2 * q) * stride + pad; Dr[q] = Hr[q] + stride; }
-  float *none_h = buf + (size_t)(2 * nslot) * stride + pad;
-  float *Vs = none_h + stride, *Bv = Vs + stride, *Bu = Bv + stride, *Bs = Bu + stride, *M = Bs + stride;
-  float *zero_d = M + stride;
-  for (int n = -pad; n < nn + pad; n++) { none_h[n] = SF_NONE; zero_d[n] = 0.0f; }
-
-  long ext = sweep_extension_steps(hm, &g, edge, SF_NEAR_STEPS, d_max);
-  long mv_first = g.sa > 0 ? (long)nm - 1 + ext : -ext;
-  long nsteps = (long)nm + ext;
-  const float *heights = g.x_major ? st->ht : hm->h;
-  const size_t lstride = (size_t)nn;
-  const int jmax = (int)ceil(fr.tt * K) + 1; /* minor reach of the near field */
-
+  cx->none_h = cx->buf + (size_t)(2 * cx->nslot) * stride + pad;
+  cx->Vs = cx->none_h + stride;
+  cx->Bv = cx->Vs + stride;
+  cx->Bu = cx->Bv + stride;
+  cx->Bs = cx->Bu + stride;
+  cx->M = cx->Bs + stride;
+  cx->zero_d = cx->M + stride;
+  for (int n = -pad; n < cx->nn + pad; n++) { cx->none_h[n] = SF_NONE; cx->zero_d[n] = 0.0f; }
   /* x-major: the last SF_TILE output columns (see sf_ring_flush). */
-  float *ring = g.x_major ? db_alloc((size_t)SF_TILE * (size_t)nn, sizeof(float), err) : NULL;
-  if (g.x_major && !ring) { free(buf); return DAYBAKE_E_NOMEM; }
-  const int isa = sf_isa();
-  int nthreads = trace_threads(opt);
-  if (nthreads > nn / 256) nthreads = nn / 256 > 1 ? nn / 256 : 1;
-  sweep_sync sync;
-  if (sweep_sync_init(&sync, nthreads, 1, err) != DAYBAKE_OK) { free(buf); free(ring); return DAYBAKE_E_NOMEM; }
-  sync.force_line = sf_handover_line;
+  cx->ring = cx->g.x_major ? db_alloc((size_t)SF_TILE * (size_t)cx->nn, sizeof(float), err) : NULL;
+  if (cx->g.x_major && !cx->ring) { free(cx->buf); return DAYBAKE_E_NOMEM; }
+  return DAYBAKE_OK;
+}
 
-  /* Each thread's chunk of every line; a solo thread (sweep_sync.h) continues the others'. */
-  sf_chunk *chunks = db_calloc((size_t)nthreads, sizeof *chunks, err);
-  if (!chunks) { sweep_sync_free(&sync); free(buf); free(ring); return DAYBAKE_E_NOMEM; }
-
-  /* Interior: every index a sample reads lies in [0, nn). */
+/* Thread q of T owns samples [n_begin, n_end) of every line; [v_lo, v_hi) is the interior, where
+ * every index a sample reads lies in [0, nn) and the vector kernels run. */
+static void sf_chunks_init(const sf_ctx *cx, sf_chunk *chunks, int T) {
+  const int nn = cx->nn, K = cx->fr.K;
+  const int jmax = (int)ceil(cx->fr.tt * K) + 1; /* minor reach of the near field */
   int lo = 0, hi = nn;
-  if (fr.st > 0) hi = nn - jmax; else if (fr.st < 0) lo = jmax;
-  if (1 - fr.o > lo) lo = 1 - fr.o;
-  if (nn - fr.o - 2 < hi) hi = nn - fr.o - 2;
-  for (int q = 0; q < nthreads; q++) {
+  if (cx->fr.st > 0) hi = nn - jmax; else if (cx->fr.st < 0) lo = jmax;
+  if (1 - cx->fr.o > lo) lo = 1 - cx->fr.o;
+  if (nn - cx->fr.o - 2 < hi) hi = nn - cx->fr.o - 2;
+  for (int q = 0; q < T; q++) {
     sf_chunk *cq = &chunks[q];
-    cq->n_begin = (int)((long)nn * q / nthreads);
-    cq->n_end = (int)((long)nn * (q + 1) / nthreads);
+    cq->n_begin = (int)((long)nn * q / T);
+    cq->n_end = (int)((long)nn * (q + 1) / T);
     /* n_begin <= v_lo <= v_hi <= n_end: on a line shorter than the reach (one or two samples
      * wide) the interior is empty and every sample takes the scalar path, never past n_end. */
     cq->v_lo = lo > cq->n_begin ? lo : cq->n_begin;
@@ -474,226 +469,326 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
     cq->ring_hi = -1;
     cq->next = 0;
   }
+}
 
-#pragma omp parallel num_threads(nthreads)
-  {
-    const int T = nthreads, me = omp_get_thread_num();
-    const int left = me > 0 ? me - 1 : (edge == DAYBAKE_EDGE_WRAP ? T - 1 : -1);
-    const int right = me + 1 < T ? me + 1 : (edge == DAYBAKE_EDGE_WRAP ? 0 : -1);
-    const float *Ls[SF_NEAR_STEPS * 4 + 1];
-    long slept = 0, sline = 0;
-    /* A smaller team than asked for (a nested region): its first thread runs every chunk. */
-    const int short_team = omp_get_num_threads() != T;
-    int solo = short_team, sc = 0;
-    for (;;) {
-      if (short_team && me != 0) break;
-      int c;
-      long k;
-      if (!solo) {
-        c = me;
-        k = chunks[me].next;
-        if (k >= nsteps) break;
-        const int r = sweep_sync_wait(&sync, me, left, right, k, &slept);
-        if (r == SWEEP_SYNC_STOP) break;
-        if (r == SWEEP_SYNC_SOLO) {
-          solo = 1;
-          sweep_sync_await_stopped(&sync, T - 1);
-          sline = nsteps;
-          for (int q = 0; q < T; q++) if (chunks[q].next < sline) sline = chunks[q].next;
-          sc = 0;
-          continue;
-        }
-      } else {
-        /* Line by line over every chunk not yet that far. */
-        while (sline < nsteps && (sc >= T || chunks[sc].next > sline)) {
-          if (sc >= T) { sc = 0; sline++; } else sc++;
-        }
-        if (sline >= nsteps) break;
-        c = sc;
-        k = sline;
-      }
-      sf_chunk *const cc = &chunks[c];
-      const int n_begin = cc->n_begin, n_end = cc->n_end, v_lo = cc->v_lo, v_hi = cc->v_hi;
-      long ring_blk = cc->ring_blk;
-      int ring_lo = cc->ring_lo, ring_hi = cc->ring_hi;
-      const long mv = mv_first - (long)g.sa * k;
-      const int in_map = mv >= 0 && mv < nm;
-      for (int s = 0; s <= K; s++) {
-        long ms = mv + (long)g.sa * s;
-        int mi = ms < INT32_MIN / 2 || ms > INT32_MAX / 2 ? -1 : sweep_edge_index((int)ms, nm, edge);
-        Ls[s] = mi >= 0 ? heights + (size_t)mi * lstride : st->nanline;
-      }
-      const float *L0 = Ls[0];
-      float *restrict Hc = Hr[k % nslot], *restrict Dc = Dr[k % nslot];
-      /* This line's visibility: y-major lines straight into their output row, x-major ones into
-       * the column ring (flushing the previous block first), lines beyond the map into scratch. */
-      float *V = Vs;
-      if (in_map && g.x_major) {
-        const long blk = mv / SF_TILE;
-        if (blk != ring_blk) {
-          sf_ring_flush(ring, (size_t)nn, ring_blk, ring_lo, ring_hi, n_begin, n_end, visibility, W);
-          ring_blk = blk; ring_lo = ring_hi = (int)mv;
-        }
-        if ((int)mv < ring_lo) ring_lo = (int)mv;
-        if ((int)mv > ring_hi) ring_hi = (int)mv;
-        V = ring + (size_t)(mv - blk * SF_TILE) * (size_t)nn;
-      } else if (in_map) {
-        V = visibility + (size_t)mv * (size_t)W;
-      }
-      const float *Hp = k >= K ? Hr[(k - K) % nslot] : none_h;
-      const float *Dp = k >= K ? Dr[(k - K) % nslot] : zero_d;
-      const int have_far = k >= K;
-      /* Boundary samples: every index through the edge mode, scalar. */
-      for (int pass = 0; pass < 2; pass++) {
-        int a = pass ? v_hi : n_begin, b = pass ? n_end : v_lo;
-        for (int n = a; n < b; n++) {
-          float z0 = L0[n], best = SF_NONE, bu = 0.0f, bs = SF_NONE;
-          for (int q = 0; q < fr.np; q++) {
-            const sf_piece *pc = &fr.p[q];
-            int i0 = sweep_edge_index(n + fr.st * pc->j, nn, edge), i1 = sweep_edge_index(n + fr.st * (pc->j + 1), nn, edge);
-            float h00 = i0 >= 0 ? Ls[pc->s][i0] : NAN, h10 = i0 >= 0 ? Ls[pc->s + 1][i0] : NAN;
-            float h01 = i1 >= 0 ? Ls[pc->s][i1] : NAN, h11 = i1 >= 0 ? Ls[pc->s + 1][i1] : NAN;
-            float u, sl, v = sf_piece_max(&fr, pc, z0, h00, h10, h01, h11, &u, &sl);
-            if (v > best) { best = v; bu = u; }
-            if (sl > bs) bs = sl;
-          }
-          float hv[4], dv[2];
-          for (int q = 0; q < 4; q++) {
-            int pi = sweep_edge_index(n + fr.o - 1 + q, nn, edge);
-            hv[q] = pi >= 0 && have_far ? Hp[pi] : SF_NONE;
-            if (q == 1 || q == 2) dv[q - 1] = pi >= 0 && have_far ? Dp[pi] : 0.0f;
-          }
-          sf_finish(&fr, z0, best, bu, bs, hv[0], hv[1], hv[2], hv[3], dv[0], dv[1], &Hc[n], &Dc[n], &V[n], &Bs[n], &M[n]);
-        }
-      }
-      int v_from = v_lo, any_marginal = 0;
-#ifdef SF_VEC
-      if (K == 1 && !soft && fr.np == 1) {
-#ifdef SF_WIDE
-        if (isa >= 3)
-          v_from = sf_line_avx512(&fr, v_from, v_hi, L0, Ls[1], L0 + fr.st, Ls[1] + fr.st, Hp + fr.o, Dp + fr.o, Hc, Dc, V,
-                                  M, &any_marginal);
-        if (isa >= 2)
-          v_from = sf_line_avx2(&fr, v_from, v_hi, L0, Ls[1], L0 + fr.st, Ls[1] + fr.st, Hp + fr.o, Dp + fr.o, Hc, Dc, V, M,
-                                &any_marginal);
-#endif
-        v_from = sf_line_sse2(&fr, v_from, v_hi, L0, Ls[1], L0 + fr.st, Ls[1] + fr.st, Hp + fr.o, Dp + fr.o, Hc, Dc, V, M,
-                              &any_marginal);
-      }
-#endif
-      const int v_done = v_from; /* [v_lo, v_done) is vectorised and has told any_marginal */
-      /* Interior: pieces outer, samples inner (vectorised). */
-      for (int n = v_from; n < v_hi; n++) { Bv[n] = SF_NONE; Bu[n] = 0.0f; Bs[n] = SF_NONE; }
-      for (int q = 0; q < fr.np; q++) {
-        const sf_piece pc = fr.p[q];
-        const float *restrict a0 = Ls[pc.s] + fr.st * pc.j, *restrict a1 = Ls[pc.s + 1] + fr.st * pc.j;
-        const float *restrict b0 = Ls[pc.s] + fr.st * (pc.j + 1), *restrict b1 = Ls[pc.s + 1] + fr.st * (pc.j + 1);
-        float *restrict bv = Bv, *restrict bu = Bu, *restrict bs = Bs;
-        const float *restrict z = L0;
-        const int v_lo = v_from;
-        const float ps = (float)pc.s, pj = (float)pc.j, tt = fr.tt, rise = fr.rise, curv = fr.curv;
-        const float ua = pc.ua, ub = pc.ub, inv_l = fr.inv_l, inv_ub = 1.0f / pc.ub;
-        const float first = pc.ua > 0.0f ? 0.0f : 1.0f; /* the piece at the sample: no end at ua */
-        for (int n = v_lo; n < v_hi; n++) {
-          const float h00 = a0[n], h10 = a1[n], h01 = b0[n], h11 = b1[n], z0 = z[n];
-          const float A = h10 - h00, B = h01 - h00, G = h00 - h10 - h01 + h11;
-          const float c0 = (h00 - z0) - A * ps - B * pj + G * ps * pj;
-          const float c1s = A + B * tt - G * (ps * tt + pj);
-          const float c1 = c1s - rise;
-          const float c2 = G * tt - curv;
-          const float vb = c0 + (c1 + c2 * ub) * ub;
-          const float va0 = c0 + (c1 + c2 * ua) * ua;
-          const float va = first > 0.0f ? SF_NONE : va0;
-          const float den = c2 < 0.0f ? c2 : -1.0f;
-          const float uv0 = -c1 / (2.0f * den);
-          const float uv = uv0 > ua ? (uv0 < ub ? uv0 : ub) : ub;
-          const float vv0 = c0 + (c1 + c2 * uv) * uv;
-          const float vv = c2 < 0.0f ? vv0 : SF_NONE;
-          float best = vb, bwhere = ub;
-          best = va > best ? va : best; bwhere = va > vb ? ua : bwhere;
-          const int vbest = vv > best;
-          best = vbest ? vv : best; bwhere = vbest ? uv : bwhere;
-          const float rel_b = c0 + (c1s + c2 * ub) * ub;
-          const float sl0 = first > 0.0f ? c1s + (c2 > 0.0f ? c2 * ub : 0.0f) : rel_b * inv_ub;
-          const int ok = (h00 == h00) & (h10 == h10) & (h01 == h01) & (h11 == h11);
-          const float v = ok ? best : SF_NONE;
-          const float sl = ok ? sl0 * inv_l : SF_NONE;
-          const int better = v > bv[n];
-          bv[n] = better ? v : bv[n];
-          bu[n] = better ? bwhere : bu[n];
-          bs[n] = sl > bs[n] ? sl : bs[n];
-        }
-      }
-      {
-        const float *restrict hp = Hp + fr.o, *restrict dp = Dp + fr.o;
-        float *restrict vv = V, *restrict ss = Bs;
-        for (int n = v_from; n < v_hi; n++)
-          sf_finish(&fr, L0[n], Bv[n], Bu[n], ss[n], hp[n - 1], hp[n], hp[n + 1], hp[n + 2],
-                    dp[n], dp[n + 1], &Hc[n], &Dc[n], &vv[n], &ss[n], &M[n]);
-      }
-      /* Walks only where the band is open and some sample of the chunk fell in it (the kernel's
-       * flag, plus the scalar edges): at high suns most lines have none, and the scan below is
-       * then skipped altogether. */
-      const int checks = in_map && !soft && fr.tau_b >= 0;
-      if (checks) {
-        for (int n = n_begin; n < n_end && !any_marginal; n++) {
-          if (n == v_lo) n = v_done;
-          if (n < n_end && M[n] > 0.0f) any_marginal = 1;
-        }
-      }
-      if (checks && any_marginal) {
-        for (int n = n_begin; n < n_end; n++) {
-          /* Marginal samples are rare (a few per line at high suns): skip 8 flags (0.0f or 1.0f)
-           * at a time by their bits. */
-          if (n + 8 <= n_end) {
-            uint32_t w[8], any = 0;
-            memcpy(w, M + n, sizeof w);
-            for (int q = 0; q < 8; q++) any |= w[q];
-            if (!any) { n += 7; continue; }
-          }
-          if (!(M[n] > 0.0f)) continue;
-          surf_ray r;
-          int ii = g.x_major ? (int)mv : n, jj = g.x_major ? n : (int)mv;
-          surf_ray_init(&r, hm, sun->east, sun->south, sun->tan_el, opt->earth_radius_eff_m, ii, jj);
-          int blocked = surf_ray_shadowed_accel(hm, edge, bm, &r, 0.0, d_max);
-          float z0 = L0[n];
-          V[n] = blocked ? 0.0f : 1.0f;
-          if (blocked) { if (!(Hc[n] > z0)) Hc[n] = nextafterf(z0, INFINITY); }
-          else if (Hc[n] > z0) Hc[n] = z0;
-        }
-      }
-      if (in_map) {
-        if (soft) {
-          for (int n = n_begin; n < n_end; n++) {
-            float z0 = L0[n];
-            V[n] = z0 == z0 ? surf_visibility_from_slope((double)Bs[n], el_deg, r_deg, tan_lo, tan_hi) : 0.0f;
-          }
-        }
-      }
-      cc->ring_blk = ring_blk;
-      cc->ring_lo = ring_lo;
-      cc->ring_hi = ring_hi;
-      cc->next = k + 1;
-      if (!solo) sweep_sync_publish(&sync, me, k);
-    }
-    /* A chunk's last columns go out once it is complete: by its own thread, or the solo one. */
-    for (int q = solo ? 0 : me; q < (solo ? T : me + 1); q++) {
-      sf_chunk *cq = &chunks[q];
-      if (g.x_major && cq->next >= nsteps) {
-        sf_ring_flush(ring, (size_t)nn, cq->ring_blk, cq->ring_lo, cq->ring_hi, cq->n_begin, cq->n_end, visibility, W);
-        cq->ring_blk = -1; /* flushed once */
-      }
-    }
-#ifdef __SSE2__
-    _mm_sfence(); /* the streamed rows are complete before the frame is returned */
-#endif
-    if (!solo && !short_team) sweep_sync_stopped(&sync);
+/* One line's inputs: the K + 1 height lines it reads (through the edge mode; NaNs beyond an open
+ * edge), the (H, D) line it writes and the one K steps back it reads. */
+typedef struct sf_line {
+  long k, mv;
+  int in_map, have_far;
+  const float *Ls[SF_NEAR_STEPS * 4 + 1];
+  float *Hc, *Dc, *V;
+  const float *Hp, *Dp;
+} sf_line;
+
+static void sf_line_init(const sf_ctx *cx, long k, sf_line *ln) {
+  const int K = cx->fr.K;
+  ln->k = k;
+  ln->mv = cx->mv_first - (long)cx->g.sa * k;
+  ln->in_map = ln->mv >= 0 && ln->mv < cx->nm;
+  for (int s = 0; s <= K; s++) {
+    long ms = ln->mv + (long)cx->g.sa * s;
+    int mi = ms < INT32_MIN / 2 || ms > INT32_MAX / 2 ? -1 : sweep_edge_index((int)ms, cx->nm, cx->edge);
+    ln->Ls[s] = mi >= 0 ? cx->heights + (size_t)mi * (size_t)cx->nn : cx->st->nanline;
   }
-  free(chunks);
-  sweep_sync_free(&sync);
-  free(buf);
-  free(ring);
-  return DAYBAKE_OK;
+  ln->Hc = cx->Hr[k % cx->nslot];
+  ln->Dc = cx->Dr[k % cx->nslot];
+  ln->have_far = k >= K;
+  ln->Hp = ln->have_far ? cx->Hr[(k - K) % cx->nslot] : cx->none_h;
+  ln->Dp = ln->have_far ? cx->Dr[(k - K) % cx->nslot] : cx->zero_d;
+  ln->V = cx->Vs;
+}
+
+/* Where the line's visibility goes: y-major lines straight into their output row, x-major ones
+ * into the column ring (flushing the chunk's previous block first), lines beyond the map into
+ * scratch. */
+static void sf_line_target(const sf_ctx *cx, sf_chunk *cc, sf_line *ln) {
+  if (!ln->in_map) return;
+  if (!cx->g.x_major) {
+    ln->V = cx->visibility + (size_t)ln->mv * (size_t)cx->W;
+    return;
+  }
+  const long blk = ln->mv / SF_TILE;
+  if (blk != cc->ring_blk) {
+    sf_ring_flush(cx->ring, (size_t)cx->nn, cc->ring_blk, cc->ring_lo, cc->ring_hi, cc->n_begin, cc->n_end,
+                  cx->visibility, cx->W);
+    cc->ring_blk = blk;
+    cc->ring_lo = cc->ring_hi = (int)ln->mv;
+  }
+  if ((int)ln->mv < cc->ring_lo) cc->ring_lo = (int)ln->mv;
+  if ((int)ln->mv > cc->ring_hi) cc->ring_hi = (int)ln->mv;
+  ln->V = cx->ring + (size_t)(ln->mv - blk * SF_TILE) * (size_t)cx->nn;
+}
+
+/* Samples [a, b) near the line's ends: every index through the edge mode, scalar. */
+static void sf_line_edges(const sf_ctx *cx, const sf_line *ln, int a, int b) {
+  const sf_frame *fr = &cx->fr;
+  const int nn = cx->nn;
+  const daybake_edge edge = cx->edge;
+  for (int n = a; n < b; n++) {
+    float z0 = ln->Ls[0][n], best = SF_NONE, bu = 0.0f, bs = SF_NONE;
+    for (int q = 0; q < fr->np; q++) {
+      const sf_piece *pc = &fr->p[q];
+      int i0 = sweep_edge_index(n + fr->st * pc->j, nn, edge), i1 = sweep_edge_index(n + fr->st * (pc->j + 1), nn, edge);
+      float h00 = i0 >= 0 ? ln->Ls[pc->s][i0] : NAN, h10 = i0 >= 0 ? ln->Ls[pc->s + 1][i0] : NAN;
+      float h01 = i1 >= 0 ? ln->Ls[pc->s][i1] : NAN, h11 = i1 >= 0 ? ln->Ls[pc->s + 1][i1] : NAN;
+      float u, sl, v = sf_piece_max(fr, pc, z0, h00, h10, h01, h11, &u, &sl);
+      if (v > best) { best = v; bu = u; }
+      if (sl > bs) bs = sl;
+    }
+    float hv[4], dv[2];
+    for (int q = 0; q < 4; q++) {
+      int pi = sweep_edge_index(n + fr->o - 1 + q, nn, edge);
+      hv[q] = pi >= 0 && ln->have_far ? ln->Hp[pi] : SF_NONE;
+      if (q == 1 || q == 2) dv[q - 1] = pi >= 0 && ln->have_far ? ln->Dp[pi] : 0.0f;
+    }
+    sf_finish(fr, z0, best, bu, bs, hv[0], hv[1], hv[2], hv[3], dv[0], dv[1], &ln->Hc[n], &ln->Dc[n], &ln->V[n],
+              &cx->Bs[n], &cx->M[n]);
+  }
+}
+
+/* The interior through the widest vector kernel that applies (hard shadows, one near piece);
+ * returns where the scalar loop takes over, and sets *any_marginal for [v_lo, that). */
+static int sf_line_vector(const sf_ctx *cx, const sf_line *ln, int v_lo, int v_hi, int *any_marginal) {
+  int v_from = v_lo;
+#ifdef SF_VEC
+  const sf_frame *fr = &cx->fr;
+  if (fr->K == 1 && !cx->soft && fr->np == 1) {
+    const float *L0 = ln->Ls[0], *L1 = ln->Ls[1], *Hp = ln->Hp + fr->o, *Dp = ln->Dp + fr->o;
+#ifdef SF_WIDE
+    if (cx->isa >= 3)
+      v_from = sf_line_avx512(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, cx->M,
+                              any_marginal);
+    if (cx->isa >= 2)
+      v_from = sf_line_avx2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, cx->M,
+                            any_marginal);
+#endif
+    v_from = sf_line_sse2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, cx->M,
+                          any_marginal);
+  }
+#else
+  (void)cx; (void)ln; (void)v_hi; (void)any_marginal;
+#endif
+  return v_from;
+}
+
+/* The interior the kernels left (soft shadows, several pieces, no SSE2): pieces outer, samples
+ * inner, then the far field. */
+static void sf_line_scalar(const sf_ctx *cx, const sf_line *ln, int v_from, int v_hi) {
+  const sf_frame *fr = &cx->fr;
+  float *restrict bv = cx->Bv, *restrict bu = cx->Bu, *restrict bs = cx->Bs;
+  for (int n = v_from; n < v_hi; n++) { bv[n] = SF_NONE; bu[n] = 0.0f; bs[n] = SF_NONE; }
+  for (int q = 0; q < fr->np; q++) {
+    const sf_piece pc = fr->p[q];
+    const float *restrict a0 = ln->Ls[pc.s] + fr->st * pc.j, *restrict a1 = ln->Ls[pc.s + 1] + fr->st * pc.j;
+    const float *restrict b0 = ln->Ls[pc.s] + fr->st * (pc.j + 1), *restrict b1 = ln->Ls[pc.s + 1] + fr->st * (pc.j + 1);
+    const float *restrict z = ln->Ls[0];
+    const float ps = (float)pc.s, pj = (float)pc.j, tt = fr->tt, rise = fr->rise, curv = fr->curv;
+    const float ua = pc.ua, ub = pc.ub, inv_l = fr->inv_l, inv_ub = 1.0f / pc.ub;
+    const float first = pc.ua > 0.0f ? 0.0f : 1.0f; /* the piece at the sample: no end at ua */
+    for (int n = v_from; n < v_hi; n++) {
+      const float h00 = a0[n], h10 = a1[n], h01 = b0[n], h11 = b1[n], z0 = z[n];
+      const float A = h10 - h00, B = h01 - h00, G = h00 - h10 - h01 + h11;
+      const float c0 = (h00 - z0) - A * ps - B * pj + G * ps * pj;
+      const float c1s = A + B * tt - G * (ps * tt + pj);
+      const float c1 = c1s - rise;
+      const float c2 = G * tt - curv;
+      const float vb = c0 + (c1 + c2 * ub) * ub;
+      const float va0 = c0 + (c1 + c2 * ua) * ua;
+      const float va = first > 0.0f ? SF_NONE : va0;
+      const float den = c2 < 0.0f ? c2 : -1.0f;
+      const float uv0 = -c1 / (2.0f * den);
+      const float uv = uv0 > ua ? (uv0 < ub ? uv0 : ub) : ub;
+      const float vv0 = c0 + (c1 + c2 * uv) * uv;
+      const float vv = c2 < 0.0f ? vv0 : SF_NONE;
+      float best = vb, bwhere = ub;
+      best = va > best ? va : best; bwhere = va > vb ? ua : bwhere;
+      const int vbest = vv > best;
+      best = vbest ? vv : best; bwhere = vbest ? uv : bwhere;
+      const float rel_b = c0 + (c1s + c2 * ub) * ub;
+      const float sl0 = first > 0.0f ? c1s + (c2 > 0.0f ? c2 * ub : 0.0f) : rel_b * inv_ub;
+      const int ok = (h00 == h00) & (h10 == h10) & (h01 == h01) & (h11 == h11);
+      const float v = ok ? best : SF_NONE;
+      const float sl = ok ? sl0 * inv_l : SF_NONE;
+      const int better = v > bv[n];
+      bv[n] = better ? v : bv[n];
+      bu[n] = better ? bwhere : bu[n];
+      bs[n] = sl > bs[n] ? sl : bs[n];
+    }
+  }
+  const float *restrict hp = ln->Hp + fr->o, *restrict dp = ln->Dp + fr->o, *restrict L0 = ln->Ls[0];
+  for (int n = v_from; n < v_hi; n++)
+    sf_finish(fr, L0[n], bv[n], bu[n], bs[n], hp[n - 1], hp[n], hp[n + 1], hp[n + 2], dp[n], dp[n + 1], &ln->Hc[n],
+              &ln->Dc[n], &ln->V[n], &bs[n], &cx->M[n]);
+}
+
+/* Exact walks (surface.c) of the marginal samples of [n_begin, n_end), which bound H by their
+ * answer. Called only where some sample of the chunk fell in the band: at high suns most lines
+ * have none. */
+static void sf_line_walks(const sf_ctx *cx, const sf_line *ln, int n_begin, int n_end) {
+  const float *M = cx->M, *L0 = ln->Ls[0];
+  for (int n = n_begin; n < n_end; n++) {
+    /* Marginal samples are rare (a few per line at high suns): skip 8 flags (0.0f or 1.0f) at a
+     * time by their bits. */
+    if (n + 8 <= n_end) {
+      uint32_t w[8], any = 0;
+      memcpy(w, M + n, sizeof w);
+      for (int q = 0; q < 8; q++) any |= w[q];
+      if (!any) { n += 7; continue; }
+    }
+    if (!(M[n] > 0.0f)) continue;
+    surf_ray r;
+    int ii = cx->g.x_major ? (int)ln->mv : n, jj = cx->g.x_major ? n : (int)ln->mv;
+    surf_ray_init(&r, cx->hm, cx->sun->east, cx->sun->south, cx->sun->tan_el, cx->opt->earth_radius_eff_m, ii, jj);
+    int blocked = surf_ray_shadowed_accel(cx->hm, cx->edge, &cx->st->bm, &r, 0.0, cx->d_max);
+    float z0 = L0[n];
+    ln->V[n] = blocked ? 0.0f : 1.0f;
+    if (blocked) { if (!(ln->Hc[n] > z0)) ln->Hc[n] = nextafterf(z0, INFINITY); }
+    else if (ln->Hc[n] > z0) ln->Hc[n] = z0;
+  }
+}
+
+/* Soft shadows: the visible fraction of the sun's disk from the horizon slope. */
+static void sf_line_soft(const sf_ctx *cx, const sf_line *ln, int n_begin, int n_end) {
+  for (int n = n_begin; n < n_end; n++) {
+    float z0 = ln->Ls[0][n];
+    ln->V[n] = z0 == z0 ? surf_visibility_from_slope((double)cx->Bs[n], cx->el_deg, cx->r_deg, cx->tan_lo, cx->tan_hi)
+                        : 0.0f;
+  }
+}
+
+/* Chunk cc of line k: near field and far field of every sample, then the walks of the marginal
+ * ones (hard) or the disk fraction (soft). */
+static void sf_chunk_line(const sf_ctx *cx, sf_chunk *cc, long k) {
+  sf_line ln;
+  sf_line_init(cx, k, &ln);
+  sf_line_target(cx, cc, &ln);
+  const int n_begin = cc->n_begin, n_end = cc->n_end, v_lo = cc->v_lo, v_hi = cc->v_hi;
+  sf_line_edges(cx, &ln, n_begin, v_lo);
+  sf_line_edges(cx, &ln, v_hi, n_end);
+  int any_marginal = 0;
+  const int v_done = sf_line_vector(cx, &ln, v_lo, v_hi, &any_marginal); /* [v_lo, v_done) told any_marginal */
+  sf_line_scalar(cx, &ln, v_done, v_hi);
+  const int checks = ln.in_map && !cx->soft && cx->fr.tau_b >= 0;
+  if (checks)
+    for (int n = n_begin; n < n_end && !any_marginal; n++) {
+      if (n == v_lo) n = v_done;
+      if (n < n_end && cx->M[n] > 0.0f) any_marginal = 1;
+    }
+  if (checks && any_marginal) sf_line_walks(cx, &ln, n_begin, n_end);
+  if (ln.in_map && cx->soft) sf_line_soft(cx, &ln, n_begin, n_end);
+  cc->next = k + 1;
+}
+
+/* One thread of the frame: its own chunk of each line, waiting for its neighbours' previous line
+ * (sweep_sync.h); after a hand-over the solo thread runs every chunk not yet done, line by line.
+ * A chunk's last columns go out once it is complete, by its own thread or the solo one. */
+static void sf_thread(const sf_ctx *cx, sf_chunk *chunks, int T, sweep_sync *sync) {
+  const int me = omp_get_thread_num();
+  const int left = me > 0 ? me - 1 : (cx->edge == DAYBAKE_EDGE_WRAP ? T - 1 : -1);
+  const int right = me + 1 < T ? me + 1 : (cx->edge == DAYBAKE_EDGE_WRAP ? 0 : -1);
+  const long nsteps = cx->nsteps;
+  long slept = 0, sline = 0;
+  /* A smaller team than asked for (a nested region): its first thread runs every chunk. */
+  const int short_team = omp_get_num_threads() != T;
+  if (short_team && me != 0) return;
+  int solo = short_team, sc = 0;
+  for (;;) {
+    int c;
+    long k;
+    if (!solo) {
+      c = me;
+      k = chunks[me].next;
+      if (k >= nsteps) break;
+      const int r = sweep_sync_wait(sync, me, left, right, k, &slept);
+      if (r == SWEEP_SYNC_STOP) break;
+      if (r == SWEEP_SYNC_SOLO) {
+        solo = 1;
+        sweep_sync_await_stopped(sync, T - 1);
+        sline = nsteps;
+        for (int q = 0; q < T; q++) if (chunks[q].next < sline) sline = chunks[q].next;
+        sc = 0;
+        continue;
+      }
+    } else {
+      while (sline < nsteps && (sc >= T || chunks[sc].next > sline)) {
+        if (sc >= T) { sc = 0; sline++; } else sc++;
+      }
+      if (sline >= nsteps) break;
+      c = sc;
+      k = sline;
+    }
+    sf_chunk_line(cx, &chunks[c], k);
+    if (!solo) sweep_sync_publish(sync, me, k);
+  }
+  for (int q = solo ? 0 : me; q < (solo ? T : me + 1); q++) {
+    sf_chunk *cq = &chunks[q];
+    if (cx->g.x_major && cq->next >= nsteps) {
+      sf_ring_flush(cx->ring, (size_t)cx->nn, cq->ring_blk, cq->ring_lo, cq->ring_hi, cq->n_begin, cq->n_end,
+                    cx->visibility, cx->W);
+      cq->ring_blk = -1; /* flushed once */
+    }
+  }
+#ifdef __SSE2__
+  _mm_sfence(); /* the streamed rows are complete before the frame is returned */
+#endif
+  if (!solo && !short_team) sweep_sync_stopped(sync);
+}
+
+static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const daybake_trace_options *opt,
+                                const trace_sun *sun, float *visibility, daybake_error *err) {
+  const sf_state *st = state;
+  if (!isfinite(sun->tan_el)) {
+    trace_visibility_all_lit(hm, visibility);
+    return DAYBAKE_OK;
+  }
+  sf_ctx cx;
+  memset(&cx, 0, sizeof cx);
+  cx.st = st;
+  cx.hm = hm;
+  cx.opt = opt;
+  cx.sun = sun;
+  cx.visibility = visibility;
+  sweep_geom_init(&cx.g, hm, opt->edge, sun->east, sun->south, sun->tan_el, opt->earth_radius_eff_m);
+  cx.nn = cx.g.nn;
+  cx.nm = cx.g.nm;
+  cx.W = hm->width;
+  cx.edge = opt->edge;
+  cx.soft = opt->soft;
+  cx.el_deg = sun->elevation_deg;
+  cx.r_deg = opt->sun_radius_deg;
+  cx.tan_lo = tan(db_rad(cx.el_deg - cx.r_deg));
+  cx.tan_hi = cx.el_deg + cx.r_deg >= 90 ? INFINITY : tan(db_rad(cx.el_deg + cx.r_deg));
+  cx.d_max = surf_max_distance(hm, cx.edge, sun->east, sun->south);
+  sf_frame_init(&cx.fr, &cx.g, sun->tan_el, SF_NEAR_STEPS);
+  sf_frame_band(&cx.fr, hm);
+  long ext = sweep_extension_steps(hm, &cx.g, cx.edge, SF_NEAR_STEPS, cx.d_max);
+  cx.mv_first = cx.g.sa > 0 ? (long)cx.nm - 1 + ext : -ext;
+  cx.nsteps = (long)cx.nm + ext;
+  cx.heights = cx.g.x_major ? st->ht : hm->h;
+  cx.isa = sf_isa();
+  if (sf_buffers_alloc(&cx, err) != DAYBAKE_OK) return DAYBAKE_E_NOMEM;
+
+  int nthreads = trace_threads(opt);
+  if (nthreads > cx.nn / 256) nthreads = cx.nn / 256 > 1 ? cx.nn / 256 : 1;
+  sweep_sync sync;
+  sf_chunk *chunks = NULL;
+  daybake_status s = sweep_sync_init(&sync, nthreads, 1, err);
+  if (s == DAYBAKE_OK) {
+    sync.force_line = sf_handover_line;
+    chunks = db_calloc((size_t)nthreads, sizeof *chunks, err);
+    if (!chunks) s = DAYBAKE_E_NOMEM;
+    else {
+      sf_chunks_init(&cx, chunks, nthreads);
+#pragma omp parallel num_threads(nthreads)
+      sf_thread(&cx, chunks, nthreads, &sync);
+    }
+    free(chunks);
+    sweep_sync_free(&sync);
+  }
+  free(cx.buf);
+  free(cx.ring);
+  return s == DAYBAKE_OK ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
 }
 
 const trace_method_ops trace_sweepfast_ops = { "sweepfast", sf_create, NULL, sf_shadow, sf_destroy, sf_bytes, NULL };
