@@ -149,10 +149,8 @@ static void video_release(video_sink *v) {
 static void video_destroy(void *self) {
   video_sink *v = self;
   if (!v) return;
-  if (v->started) { /* neither finished nor aborted: drop the partial file */
-    video_release(v);
-    db_temp_discard(&v->part);
-  }
+  video_release(v); /* the encoder is open from daybake_sink_video_open when the size was given */
+  if (v->started) db_temp_discard(&v->part); /* neither finished nor aborted: drop the partial file */
   daybake_color_processor_free(v->proc);
   daybake_color_config_free(v->own_color);
   free(v->path);

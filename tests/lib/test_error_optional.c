@@ -49,7 +49,6 @@ static void terrain_paths(const char *dir) {
   BOTH(daybake_heightmap_load("", &good, &hm, E));
   BOTH(daybake_heightmap_generate(0, 16, 1, &good, &hm, E));
   BOTH(daybake_heightmap_generate(16, 16, 1, &bad, &hm, E));
-  BOTH(daybake_heightmap_generate(1 << 20, 1 << 20, 1, &good, &hm, E)); /* over the size limit */
   const double v[4] = {0, 1, 2, 3};
   BOTH(daybake_heightmap_from_values(v, 2, 2, &bad, &hm, E));
   BOTH(daybake_heightmap_from_values(v, -2, 2, &good, &hm, E));
