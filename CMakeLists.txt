@@ -103,8 +103,11 @@ daybake_stage(sun DEPS daybake_core)
 daybake_stage(terrain DEPS daybake_core PACKAGES PkgConfig::OIIO GDAL::GDAL OpenMP::OpenMP_CXX)
 daybake_stage(trace DEPS daybake_terrain daybake_core)
 daybake_stage(color DEPS daybake_core PACKAGES PkgConfig::OCIO OpenMP::OpenMP_CXX)
-daybake_stage(encode DEPS daybake_color daybake_core PACKAGES PkgConfig::OIIO PkgConfig::FFMPEG PkgConfig::XXHASH GDAL::GDAL)
-daybake_stage(scene DEPS daybake_encode daybake_trace daybake_sun daybake_terrain daybake_color daybake_core PACKAGES PkgConfig::INIH)
+daybake_stage(encode DEPS daybake_manifest daybake_color daybake_core PACKAGES PkgConfig::OIIO PkgConfig::FFMPEG GDAL::GDAL)
+# The manifest, frame checksums, verify and their JSON reader. The sinks checksum what they write
+# and verify decodes through encode's image reader: the two static libraries name each other.
+daybake_stage(manifest DEPS daybake_encode daybake_core PACKAGES PkgConfig::XXHASH)
+daybake_stage(scene DEPS daybake_manifest daybake_encode daybake_trace daybake_sun daybake_terrain daybake_color daybake_core PACKAGES PkgConfig::INIH)
 
 # The built-in default scene is presets/default.ini compiled in, so `daybake bake` with no preset
 # and the shipped file can never disagree.
@@ -157,7 +160,7 @@ add_library(daybake::daybake ALIAS daybake)
 add_library(daybake::daybake_static ALIAS daybake_static)
 
 # The CLI: its commands as a library (so that tests/cli can link them), main.c as the program.
-file(GLOB _cli_src CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/cli/*.c")
+file(GLOB _cli_src CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/cli/*.c" "${PROJECT_SOURCE_DIR}/src/cli/*.cpp")
 list(REMOVE_ITEM _cli_src "${PROJECT_SOURCE_DIR}/src/cli/main.c")
 add_library(daybake_clicmd STATIC ${_cli_src})
 target_link_libraries(daybake_clicmd PUBLIC daybake_scene)

@@ -8,6 +8,7 @@ set(_stage_libs
   trace daybake_trace
   color daybake_color
   encode daybake_encode
+  manifest daybake_manifest
   scene daybake_scene
   cli daybake_clicmd
   fault daybake_scene

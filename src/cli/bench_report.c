@@ -7,7 +7,7 @@
 #include "cli/bench_report.h"
 #include "daybake/trace.h"
 #include "core/internal.h"
-#include "encode/oiio_draw.h"
+#include "cli/oiio_draw.h"
 
 void bench_report_init(bench_report *rep, const char *map, int width, int height, double dx, double dy,
                        int threads, int ref_subset, int ref_rows, int ref_step) {

@@ -1,5 +1,5 @@
 /* Pieces every frame sink shares: frame validation, the colour conversion applied to a copy of
- * each frame, the per-image metadata list and little-endian checksums of stored pixels. */
+ * each frame and the per-image metadata list. */
 #ifndef DAYBAKE_ENCODE_INTERNAL_H
 #define DAYBAKE_ENCODE_INTERNAL_H
 
@@ -42,14 +42,5 @@ daybake_status db_frame_check(const daybake_frame *frame, const char *sink_name,
 /* The metadata every written image carries (frame index, times, sun angles, colour space). */
 #define DB_FRAME_ATTRS 8
 int db_frame_attrs(const daybake_frame_info *info, const char *colorspace, db_image_attr attrs[DB_FRAME_ATTRS]);
-
-/* XXH3-128 of `count` elements of `elem_size` bytes as stored little-endian (the checksum
- * definition in encode.h), whatever the host byte order. */
-void db_checksum_pixels(const void *data, size_t count, size_t elem_size, char hex[33]);
-
-/* daybake_checksum_image_file with verify's rules: nofollow refuses a symlink, max_samples bounds
- * each subimage (0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT). */
-daybake_status db_checksum_image_file(const char *path, int nofollow, long long max_samples, char hex[33],
-                                      daybake_error *err);
 
 #endif

@@ -11,6 +11,7 @@
 
 #include "core/internal.h"
 #include "encode/encode_internal.h"
+#include "manifest/checksum.h"
 #include "encode/quantize.h"
 
 typedef enum image_format { FORMAT_EXR, FORMAT_PNG, FORMAT_TIFF } image_format;

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "daybake/encode.h"
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 #include "encode/quantize.h"
 #include "test.h"
 

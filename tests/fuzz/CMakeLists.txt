@@ -2,7 +2,7 @@
 # -fsanitize=fuzzer-no-link plus ASan and UBSan (top-level CMakeLists.txt); each harness links
 # libFuzzer's main. tests/fuzz/run.sh runs them; corpus/<target>/ holds their seed inputs.
 set(_fuzz_targets
-  json daybake_encode
+  json daybake_manifest
   scene daybake_scene
   timezone daybake_sun
   heightmap daybake_terrain)

@@ -1,10 +1,10 @@
-/* libFuzzer target: the manifest JSON reader (src/encode/json_reader.c) on any bytes, then every
+/* libFuzzer target: the manifest JSON reader (src/manifest/json_reader.c) on any bytes, then every
  * value walked the way verify reads a manifest (members looked up, numbers taken as ints). */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 
 static void walk(const db_json *v, int depth) {
   int i;

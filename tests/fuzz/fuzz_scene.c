@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "daybake/daybake.h"
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 #include "fuzz_common.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {

@@ -12,8 +12,9 @@
 
 #include "core/internal.h"
 #include "daybake/encode.h"
-#include "encode/encode_internal.h"
-#include "encode/json_reader.h"
+#include "encode/oiio_image.h"
+#include "manifest/checksum.h"
+#include "manifest/json_reader.h"
 
 #define MANIFEST_MAX_BYTES_DEFAULT (256LL << 20)
 

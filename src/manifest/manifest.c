@@ -19,7 +19,7 @@
 
 #include "core/internal.h"
 #include "daybake/encode.h"
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 
 typedef struct manifest_member { char *key; char *json; } manifest_member;
 

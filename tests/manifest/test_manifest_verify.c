@@ -7,7 +7,7 @@
 #include <unistd.h>
 
 #include "daybake/encode.h"
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 #include "encode/oiio_image.h"
 #include "test.h"
 

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "core/internal.h"
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 
 #define JSON_MAX_DEPTH 64
 

@@ -5,7 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "encode/oiio_draw.h"
+#include "cli/oiio_draw.h"
 #include "encode/oiio_image.h"
 #include "test.h"
 

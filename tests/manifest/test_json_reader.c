@@ -1,7 +1,7 @@
 /* The manifest JSON reader: accepts RFC 8259 JSON, rejects malformed text naming the byte. */
 #include <string.h>
 
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 #include "daybake/error.h"
 #include "test.h"
 

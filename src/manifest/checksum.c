@@ -6,7 +6,8 @@
 #include <xxhash.h>
 
 #include "core/internal.h"
-#include "encode/encode_internal.h"
+#include "encode/oiio_image.h"
+#include "manifest/checksum.h"
 
 static void hash_hex(XXH128_hash_t h, char hex[33]) {
   XXH128_canonical_t c;

@@ -1,6 +1,6 @@
 // OpenImageIO ImageBufAlgo adapter behind oiio_draw.h: the drawing canvas of the bench plot's
 // PNG form. Exceptions never cross into C: entry points that can fail catch them and report.
-#include "encode/oiio_draw.h"
+#include "cli/oiio_draw.h"
 
 #include <OpenImageIO/imagebufalgo.h>
 
