@@ -3,9 +3,10 @@
  *
  * What a host may rely on:
  * - Threads: calls on different objects may run on different threads at once; one tracer may
- *   serve daybake_tracer_shadow from several threads; a sink or manifest is used by one thread
- *   at a time. Thread counts are per call (daybake_trace_options.threads,
- *   daybake_bake_options.threads): the library never calls omp_set_* and starts its own pthreads.
+ *   serve daybake_tracer_shadow from several threads; a sink (unless daybake_sink_concurrent says
+ *   so) or a manifest is used by one thread at a time. Thread counts are per call
+ *   (daybake_trace_options.threads, daybake_bake_options.threads): the library never calls
+ *   omp_set_* and starts its own pthreads.
  * - Process-wide state the library leaves alone: OpenMP settings, the umask, signals, locale,
  *   the current folder, FFmpeg's log callback (only daybake_ffmpeg_log_capture, video.h, sets it,
  *   when the host asks), OIIO/OCIO/GDAL global attributes (GDAL's error handler is pushed per
@@ -18,9 +19,7 @@
  *   thread-safe). A fixed offset ("+02:00", "UTC") never touches $TZ.
  * - Read, never written: $OCIO (the colour config), $DAYBAKE_DATA_DIR (the shipped data), $TZDIR.
  * - The library never prints, never exits, and never installs a signal handler; a bake is
- *   cancelled through daybake_bake_options' cancel flag.
- * - Structs the caller allocates (options, results) may grow fields at the end in a minor
- *   version; set them with the *_default functions first. */
+ *   cancelled through daybake_bake_options' cancel flag. `err` is optional everywhere (error.h). */
 #ifndef DAYBAKE_H
 #define DAYBAKE_H
 
