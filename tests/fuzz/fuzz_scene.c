@@ -7,7 +7,7 @@
 
 #include "daybake/daybake.h"
 #include "scene/scene_internal.h"
-#include "encode/json_reader.h"
+#include "manifest/json_reader.h"
 #include "fuzz_common.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {

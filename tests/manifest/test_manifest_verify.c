@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "daybake/encode.h"
-#include "encode/encode_internal.h"
-#include "encode/json_reader.h"
+#include "manifest/manifest_internal.h"
+#include "manifest/json_reader.h"
 #include "encode/oiio_image.h"
 #include "test.h"
 
