@@ -145,7 +145,17 @@ typedef struct daybake_bake_options {
   void *user;
   long long max_image_samples;        /* 0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT (heightmap, atlas) */
   int max_frames;                     /* 0 = DAYBAKE_MAX_FRAMES_DEFAULT (frames of the day) */
+  int stage;                          /* 1: a part for daybake_merge (`--stage`): the outputs made
+                                         from the whole day (video, texture arrays, sun hours,
+                                         irradiation) are not written; the part keeps instead its
+                                         scene-linear float32 lightmaps DAYBAKE_STAGING_LIGHTMAPS
+                                         and its sun-hours sums, listed in the manifest under
+                                         "staging" (the outputs under "deferred"). A scene with
+                                         none of those outputs stages nothing. */
 } daybake_bake_options;
+
+/* Where a staged part keeps its lightmaps (relative to its folder; %04d = frame index). */
+#define DAYBAKE_STAGING_LIGHTMAPS "staging/lightmap_%04d.exr"
 
 void daybake_bake_options_default(daybake_bake_options *opt);
 

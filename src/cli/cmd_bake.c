@@ -59,7 +59,7 @@ static void on_notice(void *user, const char *text) {
 
 static void bake_usage(FILE *f) {
   fputs("usage: daybake bake [PRESET.ini] [--set section.key=value]... [--out DIR] [--frames A:B]\n"
-        "                    [--threads N] [--max-image-samples N] [--max-frames N] [--quiet]\n"
+        "                    [--stage] [--threads N] [--max-image-samples N] [--max-frames N] [--quiet]\n"
         "       daybake bake --keys\n"
         "\n"
         "Bakes a day of lightmaps. Without a preset, bakes the built-in default scene\n"
@@ -69,6 +69,8 @@ static void bake_usage(FILE *f) {
         "  --out DIR                output folder (overrides output.dir)\n"
         "  --frames A:B             bake only frame indices A to B inclusive; the manifest,\n"
         "                           video and texture arrays get the suffix _AAAA-BBBB\n"
+        "  --stage                  a part for `daybake merge`: keep float32 lightmaps in staging/\n"
+        "                           instead of writing the video, texture arrays and sun hours\n"
         "  --threads N              worker threads (default: all cores)\n"
         "  --max-image-samples N    largest heightmap or atlas, width x height (default 268435456)\n"
         "  --max-frames N           most frames a day may have (default 100000)\n"
@@ -110,7 +112,7 @@ static int exit_code(daybake_status s) {
 
 int cmd_bake(int argc, char **argv) {
   const char *preset = NULL, *out = NULL;
-  int first = -1, last = -1, threads = 0, quiet = 0, max_frames = 0;
+  int first = -1, last = -1, threads = 0, quiet = 0, max_frames = 0, stage = 0;
   double max_samples = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
   int nsets = 0;
@@ -121,6 +123,7 @@ int cmd_bake(int argc, char **argv) {
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) { bake_usage(stdout); free(sets); return 0; }
     else if (!strcmp(a, "--keys")) { print_keys(); free(sets); return 0; }
     else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
+    else if (!strcmp(a, "--stage")) stage = 1;
     else if (!strcmp(a, "--max-image-samples") || !strcmp(a, "--max-frames")) {
       int bad = !val || (a[6] == 'i' ? cli_parse_double(val, &max_samples) != 0 || max_samples < 1 || max_samples > 1e15
                                      : cli_parse_int(val, &max_frames) != 0 || max_frames < 1);
@@ -172,6 +175,7 @@ int cmd_bake(int argc, char **argv) {
   opt.max_image_samples = (long long)max_samples;
   opt.max_frames = max_frames;
   opt.out_dir = out;
+  opt.stage = stage;
   opt.cancel = &bake_cancel;
   opt.progress = on_progress;
   opt.notice = on_notice;

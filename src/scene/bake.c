@@ -288,6 +288,10 @@ typedef struct bake_state {
   char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
   out_name named[MAX_SINKS + 4];
   int nnamed;
+  int stage;                       /* a staged part: deferred outputs not opened (see scene.h) */
+  daybake_sink *staging;           /* the staged lightmaps; also in sinks[] */
+  char staging_json[4 * DAYBAKE_PATH_MAX + 256]; /* the manifest's "staging" and "deferred" */
+  char staging_sunh[DAYBAKE_PATH_MAX * 2 + 64];  /* the staged sun-hours sums, or "" */
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -332,11 +336,56 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
                         &st->sunh, err);
 }
 
+/* A staged part (daybake_bake_options.stage): the whole-day outputs are deferred to the merge,
+ * which makes them with the same sinks from these float32 scene-linear lightmaps (lossless, so
+ * the merged outputs are the bytes a single-process bake writes) and sums the sun-hours parts. */
+static daybake_status open_staging(const daybake_scene *sc, const char *dir, const char *suffix, bake_state *st,
+                                   daybake_error *err) {
+  const char *keys[4] = {"output.video", "output.texture_array", "output.sun_hours", "output.irradiation"};
+  const char *vals[4] = {sc->output.video, sc->output.texture_array, sc->output.sun_hours, sc->output.irradiation};
+  db_buf j = {0};
+  db_buf_puts(&j, "[");
+  int deferred = 0;
+  for (int i = 0; i < 4; i++) {
+    const char *v = vals[i];
+    while (*v == ' ' || *v == ',') v++;
+    if (!*v) continue;
+    db_buf_printf(&j, "%s\"%s\"", deferred++ ? ", " : "", keys[i]);
+  }
+  db_buf_puts(&j, "]");
+  if (!deferred) { db_buf_free(&j); st->stage = 0; return DAYBAKE_OK; }
+  int sunh = sc->output.sun_hours[0] || sc->output.irradiation[0];
+  char rel[DAYBAKE_PATH_MAX];
+  snprintf(rel, sizeof rel, "staging/sun_hours%s.bin", suffix);
+  if (sunh) {
+    daybake_status s = join_out(st->staging_sunh, sizeof st->staging_sunh, dir, rel, err);
+    if (s != DAYBAKE_OK) { db_buf_free(&j); return s; }
+    st->named[st->nnamed] = (out_name){"the staged sun hours", ""};
+    snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%s", rel);
+  }
+  int n = snprintf(st->staging_json, sizeof st->staging_json, "{\"lightmaps\": \"%s\", \"sun_hours\": %s%s%s, \"deferred\": %s}",
+                   DAYBAKE_STAGING_LIGHTMAPS, sunh ? "\"" : "", sunh ? rel : "null", sunh ? "\"" : "", j.data ? j.data : "[]");
+  int failed = j.failed || n < 0 || (size_t)n >= sizeof st->staging_json;
+  db_buf_free(&j);
+  if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "staging: manifest entry too long");
+  daybake_image_options io = {0};
+  io.dir = dir;
+  io.pattern = DAYBAKE_STAGING_LIGHTMAPS;
+  io.bits = 32;
+  if (!strcmp(sc->output.images, DAYBAKE_STAGING_LIGHTMAPS))
+    return db_fail(err, DAYBAKE_E_INVALID, "output.images: '%s' is where a staged part keeps its lightmaps", sc->output.images);
+  daybake_status s = daybake_sink_images_open(&io, &st->staging, err);
+  if (s != DAYBAKE_OK) return db_fail_prefix(err, "staging: ");
+  st->sinks[st->nsinks++] = st->staging;
+  return DAYBAKE_OK;
+}
+
 static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m, const char *dir,
                                  const char *suffix, int nframes, bake_state *st, daybake_error *err) {
   daybake_status s;
   char path[DAYBAKE_PATH_MAX * 2];
-  if (sc->output.video[0]) {
+  if (st->stage && (s = open_staging(sc, dir, suffix, st, err)) != DAYBAKE_OK) return s;
+  if (sc->output.video[0] && !st->stage) {
     char name[DAYBAKE_PATH_MAX];
     range_name(name, sizeof name, sc->output.video, suffix);
     if ((s = join_out(path, sizeof path, dir, name, err)) != DAYBAKE_OK) return s;
@@ -362,7 +411,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   }
   /* output.texture_array: a comma-separated list, the kind chosen by each file's extension. */
   char list[DAYBAKE_PATH_MAX];
-  snprintf(list, sizeof list, "%s", sc->output.texture_array);
+  snprintf(list, sizeof list, "%s", st->stage ? "" : sc->output.texture_array);
   char *save = NULL;
   for (char *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
     while (*tok == ' ') tok++;
@@ -601,6 +650,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   else snprintf(dir, sizeof dir, "output/%s", sc->name);
   /* Opening a sink checks its settings (extensions, colour spaces, codecs) without touching the
    * disk; the frame sizes and names are checked here too, all before the folder is made. */
+  st.stage = opt.stage;
   if ((s = open_sinks(sc, &models, dir, suffix, count, &st, err)) != DAYBAKE_OK) goto fail;
   {
     char manifest_name[96];
@@ -652,6 +702,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       s = daybake_manifest_set(st.manifest, "frames_range", buf, err);
     }
     if (s == DAYBAKE_OK && st.geo.json) s = daybake_manifest_set(st.manifest, "georef", st.geo.json, err);
+    if (s == DAYBAKE_OK && st.stage) s = daybake_manifest_set(st.manifest, "staging", st.staging_json, err);
     if (s == DAYBAKE_OK && st.atlas_cols > 0) {
       char buf[128];
       snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st.atlas_cols, st.atlas_rows);
@@ -680,9 +731,10 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     daybake_raster_geo geo;
     char span[128];
     snprintf(span, sizeof span, "%s .. %s (%d frames)", st.frames[first].utc_text, st.frames[last].utc_text, count);
-    if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) != DAYBAKE_OK ||
-        (s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err)) != DAYBAKE_OK)
-      goto fail_output;
+    if (st.stage) s = sun_hours_write_partial(st.sunh, st.staging_sunh, err);
+    else if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) == DAYBAKE_OK)
+      s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err);
+    if (s != DAYBAKE_OK) goto fail_output;
   }
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;

@@ -2,12 +2,14 @@
  * TimeInDaylight and the beam component of GRASS r.sun give), from the bake's own frames:
  * visibility (cast shadows, soft when the bake is) times the time each frame stands for, where the
  * sample faces the sun. Sums are fixed-point integers, so they do not depend on frame order. */
+#define _POSIX_C_SOURCE 200809L /* fdopen */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <threads.h>
+#include <unistd.h>
 
 #include "core/internal.h"
 #include "encode/oiio_image.h"
@@ -109,6 +111,77 @@ daybake_status sun_hours_write(sun_hours *s, const float *holes_h, const daybake
     st = write_map(s->irradiation_path, s->energy, ENERGY_UNIT, holes_h, s->width, s->height, geo,
                    "clear-sky direct irradiation on the slope", "Wh/m^2", span_text, err);
   return st;
+}
+
+#define PARTIAL_MAGIC "DAYBAKE-SUNHOURS 1"
+
+static void put_le64(unsigned char *o, int64_t v) {
+  uint64_t u = (uint64_t)v;
+  for (int b = 0; b < 8; b++) o[b] = (unsigned char)(u >> (8 * b));
+}
+
+static int64_t get_le64(const unsigned char *o) {
+  uint64_t u = 0;
+  for (int b = 0; b < 8; b++) u |= (uint64_t)o[b] << (8 * b);
+  return (int64_t)u;
+}
+
+daybake_status sun_hours_write_partial(const sun_hours *s, const char *path, daybake_error *err) {
+  char head[96];
+  int hl = snprintf(head, sizeof head, PARTIAL_MAGIC " %d %d %d %d\n", s->width, s->height, s->seconds != NULL,
+                    s->energy != NULL);
+  size_t n = (size_t)s->width * (size_t)s->height;
+  size_t maps = (size_t)(s->seconds != NULL) + (size_t)(s->energy != NULL);
+  unsigned char *buf = db_alloc((size_t)hl + maps * n * 8, 1, err);
+  if (!buf) return db_fail_prefix(err, "%s: ", path);
+  memcpy(buf, head, (size_t)hl);
+  unsigned char *o = buf + hl;
+  const int64_t *arr[2] = {s->seconds, s->energy};
+  for (int a = 0; a < 2; a++)
+    for (size_t k = 0; arr[a] && k < n; k++, o += 8) put_le64(o, arr[a][k]);
+  daybake_status st = db_mkdir_parents(path, err);
+  if (st == DAYBAKE_OK) st = db_write_file_atomic(path, buf, (size_t)(o - buf), err);
+  free(buf);
+  return st;
+}
+
+daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, daybake_error *err) {
+  int fd;
+  long long size;
+  size_t whole = (size_t)s->width * (size_t)s->height * 16 + 96; /* the most a part of this map can be */
+  daybake_status st = db_open_regular(path, 1, (long long)whole, &fd, &size, err);
+  if (st != DAYBAKE_OK) return st;
+  FILE *f = fdopen(fd, "rb");
+  if (!f) { close(fd); return db_fail(err, DAYBAKE_E_IO, "%s: cannot read", path); }
+  char magic[32];
+  int w, h, hk, ek;
+  if (fscanf(f, "%31[A-Z-] 1 %d %d %d %d", magic, &w, &h, &hk, &ek) != 5 || strcmp(magic, "DAYBAKE-SUNHOURS") ||
+      fgetc(f) != '\n') {
+    fclose(f);
+    return db_fail(err, DAYBAKE_E_FORMAT, "%s: not a staged sun-hours file", path);
+  }
+  if (w != s->width || h < 1 || row0 < 0 || h > s->height - row0 || hk != (s->seconds != NULL) || ek != (s->energy != NULL)) {
+    fclose(f);
+    return db_fail(err, DAYBAKE_E_FORMAT, "%s: %d x %d rows from row %d (maps %d/%d) do not fit the %d x %d map (maps %d/%d)",
+                   path, w, h, row0, hk, ek, s->width, s->height, s->seconds != NULL, s->energy != NULL);
+  }
+  int64_t *arr[2] = {s->seconds, s->energy};
+  unsigned char b8[8];
+  for (int a = 0; a < 2; a++) {
+    if (!arr[a]) continue;
+    int64_t *dst = arr[a] + (size_t)row0 * (size_t)w;
+    for (size_t k = 0; k < (size_t)w * (size_t)h; k++) {
+      if (fread(b8, 1, 8, f) != 8) {
+        fclose(f);
+        return db_fail(err, DAYBAKE_E_FORMAT, "%s: truncated", path);
+      }
+      dst[k] += get_le64(b8);
+    }
+  }
+  int extra = fgetc(f) != EOF;
+  fclose(f);
+  if (extra) return db_fail(err, DAYBAKE_E_FORMAT, "%s: longer than its header says", path);
+  return DAYBAKE_OK;
 }
 
 void sun_hours_free(sun_hours *s) {

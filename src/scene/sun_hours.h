@@ -24,6 +24,14 @@ void sun_hours_add(sun_hours *s, const float *vis, const float *slope, double we
 daybake_status sun_hours_write(sun_hours *s, const float *holes_h, const daybake_raster_geo *geo,
                                const char *span_text, daybake_error *err);
 
+/* A staged part (`daybake bake --stage`, merged by daybake_merge): the fixed-point sums as they
+ * stand, so that parts of a day (frame ranges, row strips) add up to the whole day's integers
+ * exactly. The file is "DAYBAKE-SUNHOURS 1 WIDTH HEIGHT HOURS IRRADIATION\n" then the kept
+ * int64 arrays, little-endian, row-major; written atomically. */
+daybake_status sun_hours_write_partial(const sun_hours *s, const char *path, daybake_error *err);
+/* Adds a staged part's sums into s at rows row0..row0+its height; its width and maps must match. */
+daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, daybake_error *err);
+
 void sun_hours_free(sun_hours *s);
 
 /* Seconds frame i of the day's `count` frames stands for: half the time to each neighbour (the
