@@ -12,5 +12,6 @@
 #include "daybake/encode.h"
 #include "daybake/video.h"
 #include "daybake/scene.h"
+#include "daybake/plan.h"
 
 #endif

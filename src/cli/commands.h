@@ -8,6 +8,11 @@ int cmd_sun(int argc, char **argv);    /* cmd_sun.c */
 int cmd_shade(int argc, char **argv);  /* cmd_shade.c */
 int cmd_verify(int argc, char **argv); /* cmd_verify.c */
 int cmd_bench(int argc, char **argv);  /* cmd_bench.c */
+int cmd_plan(int argc, char **argv);   /* cmd_plan.c */
+int cmd_merge(int argc, char **argv);  /* cmd_plan.c */
+
+/* argv[0] of the process, for commands that name the program (plan). */
+extern const char *cli_program;
 
 /* Prints "daybake: " + message to stderr. */
 void cli_error(const char *fmt, ...)

@@ -20,6 +20,8 @@ void cli_error(const char *fmt, ...) {
   va_end(ap);
 }
 
+const char *cli_program = "daybake";
+
 int cli_parse_double(const char *text, double *out) { return text ? db_parse_decimal(text, out) : -1; }
 
 int cli_parse_int(const char *text, int *out) {
@@ -43,6 +45,10 @@ static void usage(FILE *f) {
     "                 bake a day of lightmaps (the built-in default scene without a preset)\n"
     "  sun            print sun positions for a place and a time span (CSV or JSON)\n"
     "  shade          bake one frame for one sun direction into an image\n"
+    "  plan [PRESET.ini] [--set ...] [--tiles N] [--frames-per-job K | --ranges M] [--out DIR] [--json FILE]\n"
+    "                 write the bake as independent jobs (one command per line) for a cluster\n"
+    "  merge DIR [--out DIR] [--remove-staging]\n"
+    "                 join the finished parts of a plan into one verified bake\n"
     "  verify MANIFEST.json\n"
     "                 recompute every frame's checksum from the files on disk\n"
     "  bench          measure speed and accuracy of the shadow methods\n"
@@ -56,6 +62,9 @@ int main(int argc, char **argv) {
   const char *c = argv[1];
   if (!strcmp(c, "--help") || !strcmp(c, "-h") || !strcmp(c, "help")) { usage(stdout); return 0; }
   if (!strcmp(c, "--version") || !strcmp(c, "-V")) { printf("daybake %s\n", daybake_version()); return 0; }
+  cli_program = argv[0];
+  if (!strcmp(c, "plan")) return cmd_plan(argc - 1, argv + 1);
+  if (!strcmp(c, "merge")) return cmd_merge(argc - 1, argv + 1);
   if (!strcmp(c, "bake")) return cmd_bake(argc - 1, argv + 1);
   if (!strcmp(c, "sun")) return cmd_sun(argc - 1, argv + 1);
   if (!strcmp(c, "shade")) return cmd_shade(argc - 1, argv + 1);

@@ -1,10 +1,12 @@
 /* Strict recursive-descent JSON parser behind json_reader.h (see there for why it exists). */
+#define _POSIX_C_SOURCE 200809L /* read, ssize_t */
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "core/internal.h"
 #include "encode/json_reader.h"
@@ -297,4 +299,72 @@ int db_json_int(const db_json *v, int min, int max, int *out) {
   if (!(d >= (double)min && d <= (double)max) || d != floor(d)) return -1;
   *out = (int)d;
   return 0;
+}
+
+daybake_status db_json_load_file(const char *path, long long max_bytes, db_json **out, daybake_error *err) {
+  *out = NULL;
+  int fd;
+  long long size;
+  daybake_status s = db_open_regular(path, 0, max_bytes, &fd, &size, err);
+  if (s != DAYBAKE_OK) return s;
+  char *text = db_alloc((size_t)size + 1, 1, err);
+  if (!text) { close(fd); return DAYBAKE_E_NOMEM; }
+  long long got = 0;
+  while (got < size) {
+    ssize_t r = read(fd, text + got, (size_t)(size - got));
+    if (r <= 0) break;
+    got += r;
+  }
+  close(fd);
+  if (got != size) { free(text); return db_fail(err, DAYBAKE_E_IO, "%s: cannot read", path); }
+  s = db_json_parse(text, (size_t)size, path, out, err);
+  free(text);
+  return s;
+}
+
+int db_json_equal(const db_json *a, const db_json *b) {
+  if (!a || !b) return a == b;
+  if (a->type != b->type) return 0;
+  switch (a->type) {
+  case DB_JSON_NUMBER: return a->number == b->number;
+  case DB_JSON_STRING: return strcmp(a->string, b->string) == 0;
+  case DB_JSON_ARRAY: case DB_JSON_OBJECT:
+    if (a->count != b->count) return 0;
+    for (size_t i = 0; i < a->count; i++) {
+      if (a->type == DB_JSON_OBJECT && strcmp(a->keys[i], b->keys[i])) return 0;
+      if (!db_json_equal(&a->items[i], &b->items[i])) return 0;
+    }
+    return 1;
+  default: return 1;
+  }
+}
+
+void db_json_write(db_buf *b, const db_json *v) {
+  switch (v->type) {
+  case DB_JSON_NULL: db_buf_puts(b, "null"); break;
+  case DB_JSON_FALSE: db_buf_puts(b, "false"); break;
+  case DB_JSON_TRUE: db_buf_puts(b, "true"); break;
+  case DB_JSON_STRING: db_buf_json_string(b, v->string); break;
+  case DB_JSON_NUMBER: {
+    char t[40];
+    for (int digits = 6; digits <= 17; digits++) {
+      snprintf(t, sizeof t, "%.*g", digits, v->number);
+      if (strtod(t, NULL) == v->number) break;
+    }
+    db_buf_puts(b, t);
+    break;
+  }
+  case DB_JSON_ARRAY: case DB_JSON_OBJECT:
+    db_buf_puts(b, v->type == DB_JSON_ARRAY ? "[" : "{");
+    for (size_t i = 0; i < v->count; i++) {
+      if (i) db_buf_puts(b, ", ");
+      if (v->type == DB_JSON_OBJECT) {
+        db_buf_json_string(b, v->keys[i]);
+        db_buf_puts(b, ": ");
+      }
+      db_json_write(b, &v->items[i]);
+    }
+    db_buf_puts(b, v->type == DB_JSON_ARRAY ? "]" : "}");
+    break;
+  }
 }

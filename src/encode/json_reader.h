@@ -36,4 +36,15 @@ const db_json *db_json_member(const db_json *obj, const char *key);
  * non-numbers). Every double from JSON becomes an int through here. */
 int db_json_int(const db_json *v, int min, int max, int *out);
 
+/* Reads and parses a regular file of at most max_bytes (never blocking on a FIFO). */
+daybake_status db_json_load_file(const char *path, long long max_bytes, db_json **out, daybake_error *err);
+
+/* 1 when a and b are the same value (objects: the same members in the same order). */
+int db_json_equal(const db_json *a, const db_json *b);
+
+/* Appends v as JSON text (numbers in the shortest form that reads back to the same double), to
+ * copy a member from one manifest into another. */
+struct db_buf;
+void db_json_write(struct db_buf *b, const db_json *v);
+
 #endif

@@ -472,6 +472,42 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   return open_sun_hours(sc, dir, suffix, st, err);
 }
 
+daybake_status scene_open_day_outputs(const daybake_scene *sc, const scene_models *m, const char *dir, int width,
+                                      int height, int nframes, daybake_color_config *color, daybake_sink **sinks,
+                                      int *nsinks, int *atlas_cols, int *atlas_rows, daybake_error *err) {
+  *nsinks = 0;
+  bake_state st;
+  memset(&st, 0, sizeof st);
+  daybake_scene *only = db_alloc(1, sizeof *only, err);
+  if (!only) return DAYBAKE_E_NOMEM;
+  *only = *sc;
+  only->output.images[0] = only->output.sun_hours[0] = only->output.irradiation[0] = 0;
+  st.color = color;
+  st.hm.width = width;
+  st.hm.height = height;
+  daybake_status s = open_sinks(only, m, dir, "", nframes, &st, err);
+  free(only);
+  if (s != DAYBAKE_OK) {
+    for (int i = 0; i < st.nsinks; i++) daybake_sink_free(st.sinks[i]);
+    return s;
+  }
+  for (int i = 0; i < st.nsinks; i++) sinks[i] = st.sinks[i];
+  *nsinks = st.nsinks;
+  *atlas_cols = st.atlas_cols;
+  *atlas_rows = st.atlas_rows;
+  return DAYBAKE_OK;
+}
+
+void scene_frame_info(const daybake_sun_frame *f, int index, daybake_frame_info *info) {
+  memset(info, 0, sizeof *info);
+  info->index = index;
+  info->utc = f->utc;
+  snprintf(info->utc_text, sizeof info->utc_text, "%s", f->utc_text);
+  snprintf(info->local_text, sizeof info->local_text, "%s", f->local_text);
+  info->azimuth_deg = f->pos.azimuth_deg;
+  info->elevation_deg = f->pos.elevation_deg;
+}
+
 /* Aborts every sink, the ones that keep partial output (the video) last, and adds what an abort
  * could not keep to the failure message. */
 static void abort_sinks(bake_state *st, daybake_error *err) {

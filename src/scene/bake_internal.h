@@ -6,6 +6,8 @@
 #include "daybake/scene.h"
 #include "daybake/encode.h"
 #include "daybake/terrain.h"
+#include "daybake/color.h"
+#include "daybake/sun.h"
 
 /* light.curvature = auto switches curvature on when the target's drop across the map's diagonal,
  * d^2 / (2 R_eff), exceeds this fraction of the relief. */
@@ -47,6 +49,13 @@ daybake_status scene_sun_frames(const daybake_scene *sc, int max_frames, daybake
 void scene_decide_models(const daybake_scene *sc, const daybake_heightmap *hm,
                          const daybake_sun_frame *frames, int count, scene_models *m);
 char *scene_models_json(const scene_models *m);
+/* The outputs a bake makes from the whole day in order (video, texture arrays), opened as the bake
+ * opens them, for frames of width x height (daybake_merge); at most DAYBAKE_BAKE_MAX_OUTPUTS. */
+daybake_status scene_open_day_outputs(const daybake_scene *sc, const scene_models *m, const char *dir, int width,
+                                      int height, int nframes, daybake_color_config *color, daybake_sink **sinks,
+                                      int *nsinks, int *atlas_cols, int *atlas_rows, daybake_error *err);
+/* What the sinks and the manifest are told about frame `index` of the day. */
+void scene_frame_info(const daybake_sun_frame *f, int index, daybake_frame_info *info);
 void scene_trace_options(const daybake_scene *sc, const scene_models *m, daybake_trace_options *to);
 
 #endif

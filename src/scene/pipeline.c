@@ -135,12 +135,7 @@ static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slo
 
   daybake_frame *fr = &slot->frame;
   memset(fr, 0, sizeof *fr);
-  fr->info.index = i;
-  fr->info.utc = f->utc;
-  snprintf(fr->info.utc_text, sizeof fr->info.utc_text, "%s", f->utc_text);
-  snprintf(fr->info.local_text, sizeof fr->info.local_text, "%s", f->local_text);
-  fr->info.azimuth_deg = f->pos.azimuth_deg;
-  fr->info.elevation_deg = el;
+  scene_frame_info(f, i, &fr->info);
   fr->width = hm->width;
   fr->height = hm->height;
   fr->channels = m->channels;
