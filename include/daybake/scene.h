@@ -145,6 +145,9 @@ typedef struct daybake_bake_options {
   void *user;
   long long max_image_samples;        /* 0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT (heightmap, atlas) */
   int max_frames;                     /* 0 = DAYBAKE_MAX_FRAMES_DEFAULT (frames of the day) */
+  int tile_index, tile_count;         /* a tile part (README "Tiled bakes"): rows
+                                         [floor(I*H/N), floor((I+1)*H/N)) of the H-row map, full
+                                         width; tile_count 0 or 1 = the whole map */
 } daybake_bake_options;
 
 void daybake_bake_options_default(daybake_bake_options *opt);

@@ -59,7 +59,7 @@ static void on_notice(void *user, const char *text) {
 
 static void bake_usage(FILE *f) {
   fputs("usage: daybake bake [PRESET.ini] [--set section.key=value]... [--out DIR] [--frames A:B]\n"
-        "                    [--threads N] [--max-image-samples N] [--max-frames N] [--quiet]\n"
+        "                    [--tile I/N] [--threads N] [--max-image-samples N] [--max-frames N] [--quiet]\n"
         "       daybake bake --keys\n"
         "\n"
         "Bakes a day of lightmaps. Without a preset, bakes the built-in default scene\n"
@@ -69,6 +69,9 @@ static void bake_usage(FILE *f) {
         "  --out DIR                output folder (overrides output.dir)\n"
         "  --frames A:B             bake only frame indices A to B inclusive; the manifest,\n"
         "                           video and texture arrays get the suffix _AAAA-BBBB\n"
+        "  --tile I/N               bake tile I of N (0 <= I < N): rows floor(I*H/N) up to\n"
+        "                           floor((I+1)*H/N) of the H-row map, full width, as a part\n"
+        "                           for daybake merge (manifest_tIIII-of-NNNN[_AAAA-BBBB].json)\n"
         "  --threads N              worker threads (default: all cores)\n"
         "  --max-image-samples N    largest heightmap or atlas, width x height (default 268435456)\n"
         "  --max-frames N           most frames a day may have (default 100000)\n"
@@ -110,7 +113,7 @@ static int exit_code(daybake_status s) {
 
 int cmd_bake(int argc, char **argv) {
   const char *preset = NULL, *out = NULL;
-  int first = -1, last = -1, threads = 0, quiet = 0, max_frames = 0;
+  int first = -1, last = -1, threads = 0, quiet = 0, max_frames = 0, tile_i = 0, tile_n = 0;
   double max_samples = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
   int nsets = 0;
@@ -126,11 +129,20 @@ int cmd_bake(int argc, char **argv) {
                                      : cli_parse_int(val, &max_frames) != 0 || max_frames < 1);
       if (bad) { cli_error("bake: %s: '%s' is not a positive count", a, val ? val : ""); free(sets); return 2; }
       i++;
-    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--frames") || !strcmp(a, "--threads")) {
+    } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--frames") || !strcmp(a, "--threads") ||
+               !strcmp(a, "--tile")) {
       if (!val) { cli_error("bake: %s needs a value", a); free(sets); return 2; }
       i++;
       if (!strcmp(a, "--set")) sets[nsets++] = val;
       else if (!strcmp(a, "--out")) out = val;
+      else if (!strcmp(a, "--tile")) {
+        char extra;
+        if (sscanf(val, "%d/%d%c", &tile_i, &tile_n, &extra) != 2 || tile_n < 1 || tile_i < 0 || tile_i >= tile_n) {
+          cli_error("bake: --tile: '%s' is not a tile I/N with 0 <= I < N", val);
+          free(sets);
+          return 2;
+        }
+      }
       else if (!strcmp(a, "--threads")) {
         if (cli_parse_int(val, &threads) != 0 || threads < 1 || threads > 4096) {
           cli_error("bake: --threads: '%s' is not a thread count (1..4096)", val);
@@ -171,6 +183,8 @@ int cmd_bake(int argc, char **argv) {
   opt.threads = threads;
   opt.max_image_samples = (long long)max_samples;
   opt.max_frames = max_frames;
+  opt.tile_index = tile_i;
+  opt.tile_count = tile_n;
   opt.out_dir = out;
   opt.cancel = &bake_cancel;
   opt.progress = on_progress;

@@ -25,6 +25,7 @@
 #include "scene/pipeline.h"
 #include "scene/lightmap.h"
 #include "scene/sun_hours.h"
+#include "scene/tile.h"
 #include "trace/trace_internal.h"
 
 #define EARTH_RADIUS_M 6371008.8
@@ -288,6 +289,8 @@ typedef struct bake_state {
   char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
   out_name named[MAX_SINKS + 4];
   int nnamed;
+  tile_part tile;                  /* count 0: the whole map */
+  int staged;                      /* a tile part writes the staging lightmaps */
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -332,10 +335,34 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
                         &st->sunh, err);
 }
 
+static daybake_status open_images(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err);
+
+/* A tile part writes its strip of the image sequence and, where the scene has other outputs (which
+ * only the merge can write), the scene-linear float lightmaps they are made from. */
+static daybake_status open_tile_sinks(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err) {
+  int failed = 0;
+  char *deferred = tile_deferred_json(sc, &failed);
+  free(deferred);
+  if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+  if (deferred) {
+    daybake_image_options io = {0};
+    io.dir = dir;
+    io.pattern = TILE_STAGING_PATTERN;
+    io.bits = 32;
+    daybake_sink *k;
+    daybake_status s = daybake_sink_images_open(&io, &k, err);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, "tile staging: ");
+    st->sinks[st->nsinks++] = k;
+    st->staged = 1;
+  }
+  return open_images(sc, dir, st, err);
+}
+
 static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m, const char *dir,
                                  const char *suffix, int nframes, bake_state *st, daybake_error *err) {
   daybake_status s;
   char path[DAYBAKE_PATH_MAX * 2];
+  if (st->tile.count) return open_tile_sinks(sc, dir, st, err);
   if (sc->output.video[0]) {
     char name[DAYBAKE_PATH_MAX];
     range_name(name, sizeof name, sc->output.video, suffix);
@@ -407,6 +434,12 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   }
   /* The images sink comes last, so that a sink refusing the first frame (an encoder that cannot
    * take the size, an atlas that cannot be allocated) does so before any frame file exists. */
+  if ((s = open_images(sc, dir, st, err)) != DAYBAKE_OK) return s;
+  return open_sun_hours(sc, dir, suffix, st, err);
+}
+
+static daybake_status open_images(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err) {
+  daybake_status s;
   if (sc->output.images[0]) {
     daybake_image_options io = {0};
     io.dir = dir;
@@ -416,11 +449,13 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.colorspace = nonempty(sc->output.image_colorspace);
     daybake_raster_geo geo;
     io.geo = scene_raster_geo(&st->geo, &st->hm, sc->terrain.nodata_hole, &geo);
+    if (io.geo && st->tile.count && geo.has_transform) /* the strip's first row */
+      geo.transform[3] += st->tile.row0 * geo.transform[5];
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
     if (st->nsinks >= MAX_SINKS) return db_fail(err, DAYBAKE_E_INVALID, "output: too many files");
     st->sinks[st->nsinks++] = st->images;
   }
-  return open_sun_hours(sc, dir, suffix, st, err);
+  return DAYBAKE_OK;
 }
 
 /* Aborts every sink, the ones that keep partial output (the video) last, and adds what an abort
@@ -506,6 +541,24 @@ static size_t existing_prefix(const char *dir) {
   return 0;
 }
 
+/* The manifest members a merge reads: "tile", and "staging" and "deferred" when the scene has
+ * outputs only the merge writes. */
+static daybake_status tile_manifest_members(bake_state *st, int channels, int first, int last, daybake_error *err) {
+  char buf[256];
+  tile_json(buf, sizeof buf, &st->tile);
+  daybake_status s = daybake_manifest_set(st->manifest, "tile", buf, err);
+  if (s != DAYBAKE_OK || !st->staged) return s;
+  int failed = 0;
+  char *deferred = tile_deferred_json(st->eff, &failed);
+  char *staging = deferred ? tile_staging_json(&st->tile, channels, first, last, &failed) : NULL;
+  if (!deferred || !staging) s = db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+  if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "deferred", deferred, err);
+  if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "staging", staging, err);
+  free(deferred);
+  free(staging);
+  return s;
+}
+
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   daybake_bake_options opt;
@@ -549,6 +602,12 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   if (ranged) snprintf(suffix, sizeof suffix, "_%04d-%04d", first, last);
 
   if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK) goto fail;
+  if ((s = tile_part_init(opt.tile_index, opt.tile_count, st.hm.width, st.hm.height, &st.tile, err)) != DAYBAKE_OK ||
+      (s = tile_check_scene(sc, &st.tile, err)) != DAYBAKE_OK)
+    goto fail;
+  char manifest_suffix[96];
+  snprintf(manifest_suffix, sizeof manifest_suffix, "%s", suffix);
+  if (st.tile.count) tile_manifest_suffix(manifest_suffix, sizeof manifest_suffix, &st.tile, suffix);
   scene_models models;
   scene_decide_models(sc, &st.hm, st.frames, nframes, &models);
   notice(&opt, "refraction %s: %s", models.refraction ? "on" : "off", models.refraction_why);
@@ -603,8 +662,8 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
    * disk; the frame sizes and names are checked here too, all before the folder is made. */
   if ((s = open_sinks(sc, &models, dir, suffix, count, &st, err)) != DAYBAKE_OK) goto fail;
   {
-    char manifest_name[96];
-    snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", suffix);
+    char manifest_name[128];
+    snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", manifest_suffix);
     if ((s = check_output_names(sc, &st, manifest_name, first, last, err)) != DAYBAKE_OK) goto fail;
   }
   if (st.atlas_cols > 0) {
@@ -627,7 +686,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   /* One bake per frame in a folder: a second one would reuse the frame names and manifest. */
   if ((s = db_folder_lock(dir, first, last, &lock_fd, err)) != DAYBAKE_OK) goto fail_output;
 
-  snprintf(manifest_path, sizeof manifest_path, "%s/manifest%s.json", dir, suffix);
+  snprintf(manifest_path, sizeof manifest_path, "%s/manifest%s.json", dir, manifest_suffix);
   {
     char *scene_json = daybake_scene_to_json(sc);
     char *models_json = scene_models_json(&models);
@@ -659,6 +718,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     }
     free(scene_json);
     free(models_json);
+    if (s == DAYBAKE_OK && st.tile.count) s = tile_manifest_members(&st, models.channels, first, last, err);
     if (s != DAYBAKE_OK) goto fail_output;
   }
   if (result) {
@@ -671,6 +731,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
     .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
     .opt = &opt, .result = result, .sunh = st.sunh, .day_frames = nframes,
+    .strip_row0 = st.tile.count ? st.tile.row0 : 0, .strip_rows = st.tile.count ? st.tile.rows : 0,
   };
   if (stats) stats->load_s = now_s() - t_call;
   s = bake_pipeline_run(&pl, &done, &listed, err);

@@ -145,6 +145,10 @@ static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slo
   fr->height = hm->height;
   fr->channels = m->channels;
   fr->pixels = slot->lm;
+  if (in->strip_rows > 0) { /* a tile part: the sinks get its strip of the traced window */
+    fr->height = in->strip_rows;
+    fr->pixels = slot->lm + (size_t)in->strip_row0 * (size_t)hm->width * (size_t)m->channels;
+  }
   return DAYBAKE_OK;
 }
 

@@ -24,6 +24,7 @@ typedef struct bake_pipeline {
   daybake_bake_result *result;      /* NULL or frames_written and stats updated */
   struct sun_hours *sunh;           /* NULL, or the day's sun-hours maps each traced frame adds to */
   int day_frames;                   /* frames in the whole day (sun-hours frame weights) */
+  int strip_row0, strip_rows;       /* a tile part: the rows of hm the frames carry (0 rows = all) */
 } bake_pipeline;
 
 /* Frames traced at once and threads per frame for `threads` and `count` frames: every thread
