@@ -25,6 +25,7 @@
 #include "scene/pipeline.h"
 #include "scene/lightmap.h"
 #include "scene/sun_hours.h"
+#include "scene/tile.h"
 #include "trace/trace_internal.h"
 
 #define EARTH_RADIUS_M 6371008.8
@@ -288,10 +289,11 @@ typedef struct bake_state {
   char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
   out_name named[MAX_SINKS + 4];
   int nnamed;
-  int stage;                       /* a staged part: deferred outputs not opened (see scene.h) */
-  daybake_sink *staging;           /* the staged lightmaps; also in sinks[] */
-  char staging_json[4 * DAYBAKE_PATH_MAX + 256]; /* the manifest's "staging" and "deferred" */
+  tile_part tile;                  /* count 0: the whole map */
+  int stage;                       /* a part for a merge (a tile, or --stage): see scene.h */
+  int staged;                      /* the part writes the staging lightmaps */
   char staging_sunh[DAYBAKE_PATH_MAX * 2 + 64];  /* the staged sun-hours sums, or "" */
+  char staging_sunh_rel[DAYBAKE_PATH_MAX];
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -336,56 +338,52 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
                         &st->sunh, err);
 }
 
-/* A staged part (daybake_bake_options.stage): the whole-day outputs are deferred to the merge,
- * which makes them with the same sinks from these float32 scene-linear lightmaps (lossless, so
- * the merged outputs are the bytes a single-process bake writes) and sums the sun-hours parts. */
-static daybake_status open_staging(const daybake_scene *sc, const char *dir, const char *suffix, bake_state *st,
-                                   daybake_error *err) {
-  const char *keys[4] = {"output.video", "output.texture_array", "output.sun_hours", "output.irradiation"};
-  const char *vals[4] = {sc->output.video, sc->output.texture_array, sc->output.sun_hours, sc->output.irradiation};
-  db_buf j = {0};
-  db_buf_puts(&j, "[");
-  int deferred = 0;
-  for (int i = 0; i < 4; i++) {
-    const char *v = vals[i];
-    while (*v == ' ' || *v == ',') v++;
-    if (!*v) continue;
-    db_buf_printf(&j, "%s\"%s\"", deferred++ ? ", " : "", keys[i]);
+static daybake_status open_images(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err);
+
+/* A part for a merge (a tile, or daybake_bake_options.stage) writes its strip of the image
+ * sequence and, where the scene has outputs only the merge can write (video, texture arrays, sun
+ * hours), the scene-linear float32 lightmaps they are made from (lossless, so the merged outputs
+ * are the bytes a single-process bake writes) and its fixed-point sun-hours sums. */
+static daybake_status open_part_sinks(const daybake_scene *sc, const char *dir, const char *suffix, bake_state *st,
+                                      daybake_error *err) {
+  int failed = 0;
+  char *deferred = tile_deferred_json(sc, &failed);
+  free(deferred);
+  if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+  if (deferred) {
+    if (!strcmp(sc->output.images, TILE_STAGING_PATTERN))
+      return db_fail(err, DAYBAKE_E_INVALID, "output.images: '%s' is where a part keeps its staged lightmaps",
+                     sc->output.images);
+    daybake_image_options io = {0};
+    io.dir = dir;
+    io.pattern = TILE_STAGING_PATTERN;
+    io.bits = 32;
+    daybake_sink *k;
+    daybake_status s = daybake_sink_images_open(&io, &k, err);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, "tile staging: ");
+    st->sinks[st->nsinks++] = k;
+    st->staged = 1;
+    if (sc->output.sun_hours[0] || sc->output.irradiation[0]) {
+      char part_suffix[96];
+      snprintf(part_suffix, sizeof part_suffix, "%s", suffix);
+      if (st->tile.count) tile_manifest_suffix(part_suffix, sizeof part_suffix, &st->tile, suffix);
+      snprintf(st->staging_sunh_rel, sizeof st->staging_sunh_rel, "staging/sun_hours%s.bin", part_suffix);
+      if ((s = join_out(st->staging_sunh, sizeof st->staging_sunh, dir, st->staging_sunh_rel, err)) != DAYBAKE_OK) return s;
+      st->named[st->nnamed] = (out_name){"the staged sun hours", ""};
+      snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%s", st->staging_sunh_rel);
+    }
   }
-  db_buf_puts(&j, "]");
-  if (!deferred) { db_buf_free(&j); st->stage = 0; return DAYBAKE_OK; }
-  int sunh = sc->output.sun_hours[0] || sc->output.irradiation[0];
-  char rel[DAYBAKE_PATH_MAX];
-  snprintf(rel, sizeof rel, "staging/sun_hours%s.bin", suffix);
-  if (sunh) {
-    daybake_status s = join_out(st->staging_sunh, sizeof st->staging_sunh, dir, rel, err);
-    if (s != DAYBAKE_OK) { db_buf_free(&j); return s; }
-    st->named[st->nnamed] = (out_name){"the staged sun hours", ""};
-    snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%s", rel);
-  }
-  int n = snprintf(st->staging_json, sizeof st->staging_json, "{\"lightmaps\": \"%s\", \"sun_hours\": %s%s%s, \"deferred\": %s}",
-                   DAYBAKE_STAGING_LIGHTMAPS, sunh ? "\"" : "", sunh ? rel : "null", sunh ? "\"" : "", j.data ? j.data : "[]");
-  int failed = j.failed || n < 0 || (size_t)n >= sizeof st->staging_json;
-  db_buf_free(&j);
-  if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "staging: manifest entry too long");
-  daybake_image_options io = {0};
-  io.dir = dir;
-  io.pattern = DAYBAKE_STAGING_LIGHTMAPS;
-  io.bits = 32;
-  if (!strcmp(sc->output.images, DAYBAKE_STAGING_LIGHTMAPS))
-    return db_fail(err, DAYBAKE_E_INVALID, "output.images: '%s' is where a staged part keeps its lightmaps", sc->output.images);
-  daybake_status s = daybake_sink_images_open(&io, &st->staging, err);
-  if (s != DAYBAKE_OK) return db_fail_prefix(err, "staging: ");
-  st->sinks[st->nsinks++] = st->staging;
-  return DAYBAKE_OK;
+  daybake_status s = open_images(sc, dir, st, err);
+  if (s == DAYBAKE_OK && st->staging_sunh[0]) s = open_sun_hours(sc, dir, suffix, st, err);
+  return s;
 }
 
 static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m, const char *dir,
                                  const char *suffix, int nframes, bake_state *st, daybake_error *err) {
   daybake_status s;
   char path[DAYBAKE_PATH_MAX * 2];
-  if (st->stage && (s = open_staging(sc, dir, suffix, st, err)) != DAYBAKE_OK) return s;
-  if (sc->output.video[0] && !st->stage) {
+  if (st->tile.count || st->stage) return open_part_sinks(sc, dir, suffix, st, err);
+  if (sc->output.video[0]) {
     char name[DAYBAKE_PATH_MAX];
     range_name(name, sizeof name, sc->output.video, suffix);
     if ((s = join_out(path, sizeof path, dir, name, err)) != DAYBAKE_OK) return s;
@@ -411,7 +409,7 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   }
   /* output.texture_array: a comma-separated list, the kind chosen by each file's extension. */
   char list[DAYBAKE_PATH_MAX];
-  snprintf(list, sizeof list, "%s", st->stage ? "" : sc->output.texture_array);
+  snprintf(list, sizeof list, "%s", sc->output.texture_array);
   char *save = NULL;
   for (char *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
     while (*tok == ' ') tok++;
@@ -456,6 +454,12 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   }
   /* The images sink comes last, so that a sink refusing the first frame (an encoder that cannot
    * take the size, an atlas that cannot be allocated) does so before any frame file exists. */
+  if ((s = open_images(sc, dir, st, err)) != DAYBAKE_OK) return s;
+  return open_sun_hours(sc, dir, suffix, st, err);
+}
+
+static daybake_status open_images(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err) {
+  daybake_status s;
   if (sc->output.images[0]) {
     daybake_image_options io = {0};
     io.dir = dir;
@@ -465,11 +469,13 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.colorspace = nonempty(sc->output.image_colorspace);
     daybake_raster_geo geo;
     io.geo = scene_raster_geo(&st->geo, &st->hm, sc->terrain.nodata_hole, &geo);
+    if (io.geo && st->tile.count && geo.has_transform) /* the strip's first row */
+      geo.transform[3] += st->tile.row0 * geo.transform[5];
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, "output.images: ");
     if (st->nsinks >= MAX_SINKS) return db_fail(err, DAYBAKE_E_INVALID, "output: too many files");
     st->sinks[st->nsinks++] = st->images;
   }
-  return open_sun_hours(sc, dir, suffix, st, err);
+  return DAYBAKE_OK;
 }
 
 daybake_status scene_open_day_outputs(const daybake_scene *sc, const scene_models *m, const char *dir, int width,
@@ -591,6 +597,32 @@ static size_t existing_prefix(const char *dir) {
   return 0;
 }
 
+/* The manifest members a merge reads: "tile" (a tile part), and "staging", "deferred" and
+ * "staging_sun_hours" when the scene has outputs only the merge writes. */
+static daybake_status tile_manifest_members(bake_state *st, int channels, int first, int last, daybake_error *err) {
+  char buf[256];
+  tile_json(buf, sizeof buf, &st->tile);
+  daybake_status s = st->tile.count ? daybake_manifest_set(st->manifest, "tile", buf, err) : DAYBAKE_OK;
+  if (s != DAYBAKE_OK || !st->staged) return s;
+  if (st->staging_sunh_rel[0]) {
+    db_buf b = {0};
+    db_buf_json_string(&b, st->staging_sunh_rel);
+    s = b.failed ? db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory")
+                 : daybake_manifest_set(st->manifest, "staging_sun_hours", b.data, err);
+    db_buf_free(&b);
+    if (s != DAYBAKE_OK) return s;
+  }
+  int failed = 0;
+  char *deferred = tile_deferred_json(st->eff, &failed);
+  char *staging = deferred ? tile_staging_json(&st->tile, channels, first, last, &failed) : NULL;
+  if (!deferred || !staging) s = db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+  if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "deferred", deferred, err);
+  if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "staging", staging, err);
+  free(deferred);
+  free(staging);
+  return s;
+}
+
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   daybake_bake_options opt;
@@ -634,6 +666,12 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   if (ranged) snprintf(suffix, sizeof suffix, "_%04d-%04d", first, last);
 
   if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK) goto fail;
+  if ((s = tile_part_init(opt.tile_index, opt.tile_count, st.hm.width, st.hm.height, &st.tile, err)) != DAYBAKE_OK ||
+      (s = tile_check_scene(sc, &st.tile, err)) != DAYBAKE_OK)
+    goto fail;
+  char manifest_suffix[96];
+  snprintf(manifest_suffix, sizeof manifest_suffix, "%s", suffix);
+  if (st.tile.count) tile_manifest_suffix(manifest_suffix, sizeof manifest_suffix, &st.tile, suffix);
   scene_models models;
   scene_decide_models(sc, &st.hm, st.frames, nframes, &models);
   notice(&opt, "refraction %s: %s", models.refraction ? "on" : "off", models.refraction_why);
@@ -689,8 +727,8 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   st.stage = opt.stage;
   if ((s = open_sinks(sc, &models, dir, suffix, count, &st, err)) != DAYBAKE_OK) goto fail;
   {
-    char manifest_name[96];
-    snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", suffix);
+    char manifest_name[128];
+    snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", manifest_suffix);
     if ((s = check_output_names(sc, &st, manifest_name, first, last, err)) != DAYBAKE_OK) goto fail;
   }
   if (st.atlas_cols > 0) {
@@ -713,7 +751,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   /* One bake per frame in a folder: a second one would reuse the frame names and manifest. */
   if ((s = db_folder_lock(dir, first, last, &lock_fd, err)) != DAYBAKE_OK) goto fail_output;
 
-  snprintf(manifest_path, sizeof manifest_path, "%s/manifest%s.json", dir, suffix);
+  snprintf(manifest_path, sizeof manifest_path, "%s/manifest%s.json", dir, manifest_suffix);
   {
     char *scene_json = daybake_scene_to_json(sc);
     char *models_json = scene_models_json(&models);
@@ -738,7 +776,6 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       s = daybake_manifest_set(st.manifest, "frames_range", buf, err);
     }
     if (s == DAYBAKE_OK && st.geo.json) s = daybake_manifest_set(st.manifest, "georef", st.geo.json, err);
-    if (s == DAYBAKE_OK && st.stage) s = daybake_manifest_set(st.manifest, "staging", st.staging_json, err);
     if (s == DAYBAKE_OK && st.atlas_cols > 0) {
       char buf[128];
       snprintf(buf, sizeof buf, "{\"columns\": %d, \"rows\": %d}", st.atlas_cols, st.atlas_rows);
@@ -746,6 +783,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     }
     free(scene_json);
     free(models_json);
+    if (s == DAYBAKE_OK && (st.tile.count || st.staged)) s = tile_manifest_members(&st, models.channels, first, last, err);
     if (s != DAYBAKE_OK) goto fail_output;
   }
   if (result) {
@@ -758,6 +796,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
     .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
     .opt = &opt, .result = result, .sunh = st.sunh, .day_frames = nframes,
+    .strip_row0 = st.tile.count ? st.tile.row0 : 0, .strip_rows = st.tile.count ? st.tile.rows : 0,
   };
   if (stats) stats->load_s = now_s() - t_call;
   s = bake_pipeline_run(&pl, &done, &listed, err);
@@ -767,7 +806,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     daybake_raster_geo geo;
     char span[128];
     snprintf(span, sizeof span, "%s .. %s (%d frames)", st.frames[first].utc_text, st.frames[last].utc_text, count);
-    if (st.stage) s = sun_hours_write_partial(st.sunh, st.staging_sunh, err);
+    if (st.staged) s = sun_hours_write_partial(st.sunh, st.tile.row0, st.tile.rows, st.staging_sunh, err);
     else if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) == DAYBAKE_OK)
       s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err);
     if (s != DAYBAKE_OK) goto fail_output;

@@ -39,6 +39,8 @@ typedef struct part {
   const db_json *frames;          /* the manifest's frames, indexed by frame - first */
   int tile, tiles, row0, rows, width, height, first, last;
   const char *command;            /* the plan's command for it, or NULL */
+  const char *staged;             /* its staged lightmaps' pattern (one %d), or NULL */
+  const char *staged_sun_hours;   /* its staged sun-hours sums, or NULL */
 } part;
 
 typedef struct merge_ctx {
@@ -216,8 +218,11 @@ static void add_part(merge_ctx *c, const char *folder, const char *manifest, con
             p.last - p.first + 1);
   } else if (listed != p.last - p.first + 1) {
     problem(c, name, cmd, "lists %d frames for %d:%d", listed, p.first, p.last);
-  } else if (c->deferred && !db_json_member(p.m, "staging")) {
+  } else if (c->deferred && !(p.staged = json_str(db_json_member(p.m, "staging"), "pattern"))) {
     problem(c, name, cmd, "not staged (baked without --stage), so its video, texture arrays and sun hours cannot be merged");
+  } else if (p.staged && (strncmp(p.staged, "staging/", 8) || db_has_dotdot(p.staged) || !strstr(p.staged, "%04d") ||
+                          strchr(strstr(p.staged, "%04d") + 1, '%'))) {
+    problem(c, name, cmd, "its staging pattern '%s' is not a staging/ file pattern with one %%04d", p.staged);
   } else if (want_first >= 0 && (p.first != want_first || p.last != want_last || p.tile != want_tile || p.tiles != c->tiles)) {
     problem(c, name, cmd, "the plan wants tile %d/%d, frames %d:%d here", want_tile, c->tiles, want_first, want_last);
   } else {
@@ -247,8 +252,8 @@ static void add_part(merge_ctx *c, const char *folder, const char *manifest, con
         }
       }
       if (c->deferred) {
-        char rel[64];
-        snprintf(rel, sizeof rel, DAYBAKE_STAGING_LIGHTMAPS, p.first + k);
+        char rel[DAYBAKE_PATH_MAX];
+        snprintf(rel, sizeof rel, p.staged, p.first + k);
         snprintf(path, sizeof path, "%s/%s", folder, rel);
         if (!db_file_readable(path)) {
           problem(c, name, cmd, "frame %d: the staged lightmap %s is missing", p.first + k, rel);
@@ -257,7 +262,7 @@ static void add_part(merge_ctx *c, const char *folder, const char *manifest, con
       }
     }
     if (c->deferred && (c->sc->output.sun_hours[0] || c->sc->output.irradiation[0])) {
-      const char *sh = json_str(db_json_member(p.m, "staging"), "sun_hours");
+      const char *sh = p.staged_sun_hours = json_str(p.m, "staging_sun_hours");
       char path[DAYBAKE_PATH_MAX * 3];
       snprintf(path, sizeof path, "%s/%s", folder, sh ? sh : "");
       if (!sh || db_has_dotdot(sh) || !db_file_readable(path)) problem(c, name, cmd, "its staged sun hours are missing");
@@ -537,10 +542,11 @@ static daybake_status merge_image(merge_ctx *c, const char *out, int f, const da
 
 /* The whole frame's scene-linear lightmap from the parts' staged strips. */
 static daybake_status staged_lightmap(merge_ctx *c, int f, float *lm, daybake_error *err) {
-  char rel[64];
-  snprintf(rel, sizeof rel, DAYBAKE_STAGING_LIGHTMAPS, f);
+  char rel[DAYBAKE_PATH_MAX];
   for (int t = 0; t < c->tiles; t++) {
-    daybake_status s = read_strip(part_of(c, t, f), rel, lm, DB_PIXEL_FLOAT, c->channels, err);
+    const part *p = part_of(c, t, f);
+    snprintf(rel, sizeof rel, p->staged, f);
+    daybake_status s = read_strip(p, rel, lm, DB_PIXEL_FLOAT, c->channels, err);
     if (s != DAYBAKE_OK) return s;
   }
   return DAYBAKE_OK;
@@ -567,15 +573,14 @@ static void remove_staging(const merge_ctx *c) {
   for (int i = 0; i < c->nparts; i++) {
     const part *p = &c->parts[i];
     char path[DAYBAKE_PATH_MAX * 3];
-    for (int f = p->first; f <= p->last; f++) {
-      char rel[64];
-      snprintf(rel, sizeof rel, DAYBAKE_STAGING_LIGHTMAPS, f);
+    for (int f = p->first; p->staged && f <= p->last; f++) {
+      char rel[DAYBAKE_PATH_MAX];
+      snprintf(rel, sizeof rel, p->staged, f);
       snprintf(path, sizeof path, "%s/%s", p->folder, rel);
       unlink(path);
     }
-    const char *sh = json_str(db_json_member(p->m, "staging"), "sun_hours");
-    if (sh) {
-      snprintf(path, sizeof path, "%s/%s", p->folder, sh);
+    if (p->staged_sun_hours) {
+      snprintf(path, sizeof path, "%s/%s", p->folder, p->staged_sun_hours);
       unlink(path);
     }
     snprintf(path, sizeof path, "%s/staging", p->folder);
@@ -634,7 +639,7 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
     s = sun_hours_open(shn[0][0] ? shp[0] : NULL, shn[1][0] ? shp[1] : NULL, c->width, c->height, &sunh, err);
     for (int i = 0; s == DAYBAKE_OK && i < c->nparts; i++) {
       const part *p = &c->parts[i];
-      snprintf(path, sizeof path, "%s/%s", p->folder, json_str(db_json_member(p->m, "staging"), "sun_hours"));
+      snprintf(path, sizeof path, "%s/%s", p->folder, p->staged_sun_hours);
       s = sun_hours_add_partial(sunh, path, p->row0, err);
     }
     /* Holes get NoData in the maps: that needs the heightmap's own samples. */

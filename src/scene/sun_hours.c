@@ -126,11 +126,13 @@ static int64_t get_le64(const unsigned char *o) {
   return (int64_t)u;
 }
 
-daybake_status sun_hours_write_partial(const sun_hours *s, const char *path, daybake_error *err) {
+daybake_status sun_hours_write_partial(const sun_hours *s, int row0, int rows, const char *path, daybake_error *err) {
+  if (row0 < 0 || rows < 1 || rows > s->height - row0)
+    return db_fail(err, DAYBAKE_E_INTERNAL, "%s: rows %d+%d of a %d-row map", path, row0, rows, s->height);
   char head[96];
-  int hl = snprintf(head, sizeof head, PARTIAL_MAGIC " %d %d %d %d\n", s->width, s->height, s->seconds != NULL,
+  int hl = snprintf(head, sizeof head, PARTIAL_MAGIC " %d %d %d %d\n", s->width, rows, s->seconds != NULL,
                     s->energy != NULL);
-  size_t n = (size_t)s->width * (size_t)s->height;
+  size_t n = (size_t)s->width * (size_t)rows, off = (size_t)s->width * (size_t)row0;
   size_t maps = (size_t)(s->seconds != NULL) + (size_t)(s->energy != NULL);
   unsigned char *buf = db_alloc((size_t)hl + maps * n * 8, 1, err);
   if (!buf) return db_fail_prefix(err, "%s: ", path);
@@ -138,7 +140,7 @@ daybake_status sun_hours_write_partial(const sun_hours *s, const char *path, day
   unsigned char *o = buf + hl;
   const int64_t *arr[2] = {s->seconds, s->energy};
   for (int a = 0; a < 2; a++)
-    for (size_t k = 0; arr[a] && k < n; k++, o += 8) put_le64(o, arr[a][k]);
+    for (size_t k = 0; arr[a] && k < n; k++, o += 8) put_le64(o, arr[a][off + k]);
   daybake_status st = db_mkdir_parents(path, err);
   if (st == DAYBAKE_OK) st = db_write_file_atomic(path, buf, (size_t)(o - buf), err);
   free(buf);
