@@ -12,7 +12,8 @@ set(_stage_libs
   cli daybake_clicmd
   fault daybake_scene
   bench daybake_scene
-  lib daybake_scene)
+  lib daybake_scene
+  cluster daybake_scene)
 
 add_library(daybake_testutil INTERFACE)
 target_include_directories(daybake_testutil INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
