@@ -25,6 +25,7 @@ typedef struct daybake_plan_options {
   const char *out_dir;         /* the bake's folder (NULL: the scene's output.dir) */
   const char *cwd;             /* the folder relative paths are relative to (NULL: the current one) */
   int max_frames;              /* as daybake_bake_options.max_frames */
+  int threads;                 /* each job's --threads (0: the bake's default, all cores) */
 } daybake_plan_options;
 
 typedef struct daybake_plan daybake_plan;

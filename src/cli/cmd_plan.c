@@ -12,7 +12,8 @@
 
 static void plan_usage(FILE *f) {
   fputs("usage: daybake plan [PRESET.ini] [--set section.key=value]... [--tiles N]\n"
-        "                    [--frames-per-job K | --ranges M] [--out DIR] [--json FILE] [--max-frames N]\n"
+        "                    [--frames-per-job K | --ranges M] [--out DIR] [--json FILE] [--threads N]\n"
+        "                    [--max-frames N]\n"
         "\n"
         "Writes the bake as independent jobs, row strips x frame ranges: DIR/plan.json and\n"
         "DIR/jobs.txt (one `daybake bake ... --stage` command per line, printed too). Run the\n"
@@ -22,7 +23,8 @@ static void plan_usage(FILE *f) {
         "  --frames-per-job K  frame ranges of K frames\n"
         "  --ranges M          M frame ranges of near-equal length (default 1)\n"
         "  --out DIR           the bake's folder (default output.dir); parts go to DIR/parts/\n"
-        "  --json FILE         also write the plan's JSON to FILE\n", f);
+        "  --json FILE         also write the plan's JSON to FILE\n"
+        "  --threads N         each job's bake threads (default: all cores of its node)\n", f);
 }
 
 static void merge_usage(FILE *f) {
@@ -94,6 +96,7 @@ int cmd_plan(int argc, char **argv) {
     else if (!strcmp(a, "--frames-per-job")) { rc = positive(a, val, &o.frames_per_job) ? 2 : 0; i++; }
     else if (!strcmp(a, "--ranges")) { rc = positive(a, val, &o.ranges) ? 2 : 0; i++; }
     else if (!strcmp(a, "--max-frames")) { rc = positive(a, val, &o.max_frames) ? 2 : 0; i++; }
+    else if (!strcmp(a, "--threads")) { rc = positive(a, val, &o.threads) ? 2 : 0; i++; }
     else if ((!strcmp(a, "--out") || !strcmp(a, "--json")) && val) { *(a[2] == 'o' ? &o.out_dir : &json) = val; i++; }
     else if (a[0] == '-' && a[1]) { cli_error("plan: unknown option or missing value '%s' (try daybake plan --help)", a); rc = 2; }
     else if (!o.preset) o.preset = a;

@@ -53,7 +53,7 @@ typedef struct plan_job { int index, tile, first, last; char out[DAYBAKE_PATH_MA
 static void job_argv(const daybake_plan_options *o, const char *preset_abs, const char *dir, int tiles,
                      const plan_job *j, db_buf *json, db_buf *line, const char *cwd) {
   const char *words[64 + 16];
-  char frames[32], tile[32], maxf[32];
+  char frames[32], tile[32], maxf[32], threads[32];
   int n = 0;
   words[n++] = o->program && *o->program ? o->program : "daybake";
   if (!j) {
@@ -75,6 +75,11 @@ static void job_argv(const daybake_plan_options *o, const char *preset_abs, cons
       snprintf(maxf, sizeof maxf, "%d", o->max_frames);
       words[n++] = "--max-frames";
       words[n++] = maxf;
+    }
+    if (o->threads > 0) {
+      snprintf(threads, sizeof threads, "%d", o->threads);
+      words[n++] = "--threads";
+      words[n++] = threads;
     }
     words[n++] = "--stage";
     words[n++] = "--out";

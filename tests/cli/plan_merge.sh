@@ -50,7 +50,7 @@ same_bake whole ranges
 half=$(((n + 1) / 2))
 "$DAYBAKE_BIN" plan "${common[@]}" --tiles 4 --frames-per-job "$half" --out tiles > /dev/null 2>&1
 [ "$(grep -c ' bake ' tiles/jobs.txt)" = 8 ] || fail "4 tiles x 2 ranges should be 8 jobs"
-bash tiles/jobs.txt
+xargs -d "\n" -P 2 -I{} bash -c {} < tiles/jobs.txt  # two at a time, as parallel -j 2 would
 "$DAYBAKE_BIN" merge tiles --quiet
 same_bake whole tiles
 
