@@ -156,7 +156,7 @@ static void scene_diff(const db_json *a, const db_json *b, char *out, size_t siz
 static void add_part(merge_ctx *c, const char *folder, const char *manifest, const char *command,
                      int want_tile, int want_first, int want_last) {
   char name[DAYBAKE_PATH_MAX * 3];
-  char generic[DAYBAKE_PATH_MAX * 2 + 128];
+  char generic[DAYBAKE_PATH_MAX * 5];
   part p;
   memset(&p, 0, sizeof p);
   snprintf(p.folder, sizeof p.folder, "%s", folder);
@@ -168,7 +168,7 @@ static void add_part(merge_ctx *c, const char *folder, const char *manifest, con
       generic_command(generic, sizeof generic, folder, want_tile, c->tiles, want_first, want_last);
     } else {
       snprintf(name, sizeof name, "%s", p.manifest);
-      snprintf(generic, sizeof generic, "the bake that wrote %s", p.manifest);
+      snprintf(generic, sizeof generic, "the bake that wrote %.*s", (int)sizeof generic - 32, p.manifest);
     }
     problem(c, name, command ? command : generic, "unreadable manifest (%s)", e.message[0] ? e.message : "not a JSON object");
     db_json_free(p.m);
@@ -291,8 +291,12 @@ static void find_planned_parts(merge_ctx *c) {
     if (!out || !cmd) continue;
     char folder[DAYBAKE_PATH_MAX * 2];
     size_t pl = strlen(c->plan_dir);
-    if (pl && !strncmp(out, c->plan_dir, pl) && out[pl] == '/') snprintf(folder, sizeof folder, "%s%s", c->dir, out + pl);
-    else snprintf(folder, sizeof folder, "%s", out);
+    int fl = pl && !strncmp(out, c->plan_dir, pl) && out[pl] == '/' ? snprintf(folder, sizeof folder, "%s%s", c->dir, out + pl)
+                                                                    : snprintf(folder, sizeof folder, "%s", out);
+    if (fl < 0 || (size_t)fl >= sizeof folder) {
+      problem(c, out, cmd, "the part's folder name is too long");
+      continue;
+    }
     int n;
     char **names = list_manifests(folder, &n);
     char name[DAYBAKE_PATH_MAX * 3];
@@ -351,7 +355,7 @@ static void check_cover(merge_ctx *c) {
   c->height = p0->height;
   const db_json *models0 = db_json_member(p0->m, "models");
   c->channels = json_int(models0, "channels", 0);
-  char name[DAYBAKE_PATH_MAX * 3], generic[DAYBAKE_PATH_MAX * 2 + 128];
+  char name[DAYBAKE_PATH_MAX * 3], generic[DAYBAKE_PATH_MAX * 5];
   int *owner = calloc((size_t)c->tiles * (size_t)c->nframes, sizeof *owner);
   if (!owner) { problem(c, c->dir, "daybake merge again", "out of memory"); return; }
   for (int i = 0; i < c->nparts; i++) {
@@ -647,10 +651,12 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
       s = scene_load_terrain(sc, c->opt->max_image_samples, &hm, err);
   }
   if (s == DAYBAKE_OK) {
-    snprintf(path, sizeof path, "%s/manifest.json", out);
-    snprintf(c->res->manifest, sizeof c->res->manifest, "%s", path);
-    char *scene_json = daybake_scene_to_json(sc);
-    s = scene_json ? daybake_manifest_open(path, scene_json, &man, err) : db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+    int n = snprintf(c->res->manifest, sizeof c->res->manifest, "%s/manifest.json", out);
+    if (n < 0 || (size_t)n >= sizeof c->res->manifest) s = db_fail(err, DAYBAKE_E_INVALID, "%s: path too long", out);
+    snprintf(path, sizeof path, "%s", c->res->manifest);
+    char *scene_json = s == DAYBAKE_OK ? daybake_scene_to_json(sc) : NULL;
+    if (s == DAYBAKE_OK)
+      s = scene_json ? daybake_manifest_open(path, scene_json, &man, err) : db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
     free(scene_json);
   }
   const db_json *m0 = c->nparts ? c->parts[0].m : NULL;

@@ -16,6 +16,7 @@
 #include "encode/json_reader.h"
 #include "scene/bake_internal.h"
 #include "scene/plan_internal.h"
+#include "scene/tile.h"
 
 struct daybake_plan {
   char dir[DAYBAKE_PATH_MAX];
@@ -37,9 +38,10 @@ static void shell_word(db_buf *b, const char *s) {
   db_buf_puts(b, "'");
 }
 
-static void absolute(char *dst, size_t size, const char *cwd, const char *path) {
-  if (path[0] == '/') snprintf(dst, size, "%s", path);
-  else snprintf(dst, size, "%s/%s", cwd, path);
+static daybake_status absolute(char *dst, size_t size, const char *cwd, const char *path, daybake_error *err) {
+  int n = path[0] == '/' ? snprintf(dst, size, "%s", path) : snprintf(dst, size, "%.*s/%s", (int)(size / 2), cwd, path);
+  if (n < 0 || (size_t)n >= size) return db_fail(err, DAYBAKE_E_INVALID, "plan: %s: path too long", path);
+  return DAYBAKE_OK;
 }
 
 void plan_part_folder(char *dst, size_t size, const char *dir, int tile, int tiles, int first, int last) {
@@ -128,6 +130,10 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
   if (s == DAYBAKE_OK && nframes < 1) s = db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames");
   if (s == DAYBAKE_OK && rows > 0 && tiles > rows)
     s = db_fail(err, DAYBAKE_E_INVALID, "plan: --tiles %d: the map has only %d rows", tiles, rows);
+  if (s == DAYBAKE_OK && tiles > 1) { /* what every tile job would refuse */
+    tile_part tp = {0, tiles, 0, 1, 1, rows};
+    s = tile_check_scene(eff, &tp, err);
+  }
   int per = o->frames_per_job, ranges = o->ranges > 0 ? o->ranges : 1;
   if (s == DAYBAKE_OK && per > 0) ranges = (nframes + per - 1) / per;
   if (s == DAYBAKE_OK && ranges > nframes)
@@ -137,7 +143,7 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
     const char *d = o->out_dir && *o->out_dir ? o->out_dir : eff->output.dir;
     char def[DAYBAKE_PATH_MAX];
     if (!*d) { snprintf(def, sizeof def, "output/%s", eff->name); d = def; }
-    absolute(dir, sizeof dir, cwd, d);
+    s = absolute(dir, sizeof dir, cwd, d, err);
   }
   free(eff);
   if (s != DAYBAKE_OK) return s;
@@ -146,8 +152,9 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
   if (o->preset) {
     char *r = realpath(o->preset, NULL);
     if (r) snprintf(preset_abs, sizeof preset_abs, "%s", r);
-    else absolute(preset_abs, sizeof preset_abs, cwd, o->preset);
+    else s = absolute(preset_abs, sizeof preset_abs, cwd, o->preset, err);
     free(r);
+    if (s != DAYBAKE_OK) return s;
   }
   if (o->nsets > 64) return db_fail(err, DAYBAKE_E_INVALID, "plan: more than 64 --set overrides");
 
