@@ -39,6 +39,8 @@ typedef struct daybake_scene {
                                          azimuth); NAN = auto (the file's grid convergence, else 0) */
     int band;                         /* band (channel) of the heightmap file, 1-based */
     daybake_normal_alg normals;
+    int tile;                         /* rows per tile of a tiled bake (daybake plan); 0 = whole */
+    double memory_budget;             /* MiB a bake's window and frame buffers may take; 0 = none */
   } terrain;
 
   struct {

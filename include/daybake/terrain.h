@@ -28,6 +28,11 @@ typedef struct daybake_heightmap {
                          hmin is 0 for loaded, given and generated maps: base is their lowest
                          finite height */
   size_t holes;       /* number of NaN samples left in h[] */
+  /* A window of a taller map (tiled bakes): rows row0 .. row0 + height - 1 of a map of
+   * map_height rows, with that map's base. The tracer's walks run in map rows, so their rounding
+   * is the whole map's, and end where they leave the window inside the map (the tile's halo
+   * makes that exact); map_height 0 (the default) = the map itself, row0 0. */
+  int row0, map_height;
 } daybake_heightmap;
 
 /* What happens to NaN, +/-Inf and nodata samples. */

@@ -291,6 +291,9 @@ typedef struct bake_state {
   int nnamed;
   tile_part tile;                  /* count 0: the whole map */
   int staged;                      /* a tile part writes the staging lightmaps */
+  terrain_source src;              /* a tile part: the map it reads windows of */
+  terrain_overview ov;
+  daybake_heightmap whole;         /* a tile part: the whole map's figures (no samples) */
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -303,6 +306,7 @@ static void bake_state_free(bake_state *st) {
   free(st->eff);
   scene_geo_free(&st->geo);
   sun_hours_free(st->sunh);
+  terrain_overview_free(&st->ov);
 }
 
 /* The sun-hours maps are written once, at the end of the span; nothing is on disk before. */
@@ -559,6 +563,38 @@ static daybake_status tile_manifest_members(bake_state *st, int channels, int fi
   return s;
 }
 
+/* A tile part's window: the rows its frames' halo needs, checked against terrain.memory_budget
+ * (heightmap, tracer and frame buffers as the pipeline will plan them) before it is loaded. */
+static daybake_status tile_window(const daybake_scene *sc, const daybake_bake_options *opt, const scene_models *m,
+                                  const daybake_trace_options *to, int threads, int count, int first, int last,
+                                  bake_state *st, int *w0, int *w1, daybake_error *err) {
+  int worst, worst_rows;
+  daybake_status s = tile_window_rows(sc, &st->ov, &st->tile, m->soft, st->frames, first, last, w0, w1, &worst,
+                                      &worst_rows, err);
+  if (s != DAYBAKE_OK) return s;
+  int rows = *w1 - *w0, W = st->ov.width, workers, tthreads, in_flight;
+  size_t n = (size_t)W * (size_t)rows;
+  bake_pipeline_plan(threads, count, n * (size_t)m->channels * sizeof(float), &workers, &tthreads, &in_flight);
+  double bytes = (double)daybake_heightmap_bytes(W, rows) + (double)daybake_tracer_bytes(to->method, W, rows, to) +
+                 (double)terrain_overview_bytes(&st->ov) + (double)n * sizeof(float) * m->channels * in_flight +
+                 (double)n * sizeof(float) * workers * (m->channels == 3 ? 2 : 1);
+  double mib = bytes / 1048576.0;
+  notice(opt, "tile %d/%d: rows %d..%d of %d; window rows %d..%d (halo %d north, %d south%s%s); terrain %s; "
+         "planned memory %.1f MiB", st->tile.index, st->tile.count, st->tile.row0, st->tile.row0 + st->tile.rows - 1,
+         st->ov.height, *w0, *w1 - 1, st->tile.row0 - *w0, *w1 - st->tile.row0 - st->tile.rows,
+         worst >= 0 ? ", widest for frame " : "", worst >= 0 ? st->frames[worst].utc_text : "", st->ov.reader, mib);
+  if (sc->terrain.memory_budget > 0 && mib > sc->terrain.memory_budget)
+    return db_fail(err, DAYBAKE_E_INVALID,
+                   "terrain.memory_budget: tile %d/%d needs rows %d..%d (%d rows of %d samples%s%s, %d frames in flight), "
+                   "%.1f MiB, more than the budget of %.1f MiB: raise terrain.memory_budget, use more tiles (--tile I/N "
+                   "with a larger N, or a smaller terrain.tile) or fewer --threads", st->tile.index, st->tile.count, *w0,
+                   *w1 - 1, rows, W, worst >= 0 ? "; the halo of frame " : "",
+                   worst >= 0 ? st->frames[worst].utc_text : "", in_flight, mib, sc->terrain.memory_budget);
+  if ((s = terrain_window_load(&st->src, &st->ov, *w0, rows, opt->max_image_samples, &st->hm, err)) != DAYBAKE_OK)
+    return db_fail_prefix(err, "%s: ", st->src.path[0] ? "terrain.heightmap" : "terrain (generated)");
+  return DAYBAKE_OK;
+}
+
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   daybake_bake_options opt;
@@ -601,15 +637,24 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   char suffix[64] = "";
   if (ranged) snprintf(suffix, sizeof suffix, "_%04d-%04d", first, last);
 
-  if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK) goto fail;
-  if ((s = tile_part_init(opt.tile_index, opt.tile_count, st.hm.width, st.hm.height, &st.tile, err)) != DAYBAKE_OK ||
-      (s = tile_check_scene(sc, &st.tile, err)) != DAYBAKE_OK)
-    goto fail;
+  if (opt.tile_count > 1) {
+    /* A tile part reads the whole map once, streamed, for its overview; then only its window. */
+    tile_part probe = {.index = opt.tile_index, .count = opt.tile_count};
+    if ((s = tile_check_scene(sc, &probe, err)) != DAYBAKE_OK ||
+        (s = tile_overview(sc, &st.src, &st.ov, &st.whole, err)) != DAYBAKE_OK ||
+        (s = tile_part_init(opt.tile_index, opt.tile_count, st.whole.width, st.whole.height, &st.tile, err)) != DAYBAKE_OK)
+      goto fail;
+  } else {
+    if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK ||
+        (s = tile_part_init(opt.tile_index, opt.tile_count, st.hm.width, st.hm.height, &st.tile, err)) != DAYBAKE_OK)
+      goto fail;
+  }
+  const daybake_heightmap *map = st.tile.count ? &st.whole : &st.hm; /* the whole map's figures */
   char manifest_suffix[96];
   snprintf(manifest_suffix, sizeof manifest_suffix, "%s", suffix);
   if (st.tile.count) tile_manifest_suffix(manifest_suffix, sizeof manifest_suffix, &st.tile, suffix);
   scene_models models;
-  scene_decide_models(sc, &st.hm, st.frames, nframes, &models);
+  scene_decide_models(sc, map, st.frames, nframes, &models);
   notice(&opt, "refraction %s: %s", models.refraction ? "on" : "off", models.refraction_why);
   notice(&opt, "curvature %s: %s", models.curvature ? "on" : "off", models.curvature_why);
   notice(&opt, "soft shadows %s: %s", models.soft ? "on" : "off", models.soft_why);
@@ -618,8 +663,10 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
 
   daybake_trace_options to;
   scene_trace_options(sc, &models, &to);
-  int workers, in_flight;
-  bake_pipeline_plan(threads, count, (size_t)st.hm.width * (size_t)st.hm.height * (size_t)models.channels * sizeof(float),
+  int workers, in_flight, w0 = 0, w1 = map->height;
+  if (st.tile.count && (s = tile_window(sc, &opt, &models, &to, threads, count, first, last, &st, &w0, &w1, err)) != DAYBAKE_OK)
+    goto fail;
+  bake_pipeline_plan(threads, count, (size_t)map->width * (size_t)(w1 - w0) * (size_t)models.channels * sizeof(float),
                      &workers, &to.threads, &in_flight);
   if (stats) {
     stats->threads = threads;
@@ -701,7 +748,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       char buf[512];
       snprintf(buf, sizeof buf,
                "{\"width\": %d, \"height\": %d, \"dx\": %.10g, \"dy\": %.10g, \"base_m\": %.10g, \"relief_m\": %.10g, \"holes\": %zu}",
-               st.hm.width, st.hm.height, st.hm.dx, st.hm.dy, st.hm.base, (double)st.hm.hmax - st.hm.hmin, st.hm.holes);
+               map->width, map->height, map->dx, map->dy, map->base, (double)map->hmax - map->hmin, map->holes);
       s = daybake_manifest_set(st.manifest, "terrain", buf, err);
     }
     if (s == DAYBAKE_OK) {
@@ -731,7 +778,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
     .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
     .opt = &opt, .result = result, .sunh = st.sunh, .day_frames = nframes,
-    .strip_row0 = st.tile.count ? st.tile.row0 : 0, .strip_rows = st.tile.count ? st.tile.rows : 0,
+    .strip_row0 = st.tile.count ? st.tile.row0 - w0 : 0, .strip_rows = st.tile.count ? st.tile.rows : 0,
   };
   if (stats) stats->load_s = now_s() - t_call;
   s = bake_pipeline_run(&pl, &done, &listed, err);
@@ -747,6 +794,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   }
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;
+  if (st.tile.count) tile_notice_peak(&opt, &st.tile);
   db_folder_unlock(dir, lock_fd, 1); /* the PID inside is no output: same inputs, same files */
   bake_state_free(&st);
   if (stats) stats->wall_s = now_s() - t_call;

@@ -6,6 +6,8 @@
 #include <stddef.h>
 #include "daybake/error.h"
 #include "daybake/scene.h"
+#include "daybake/sun.h"
+#include "terrain/window.h"
 
 /* Each part's scene-linear float32 lightmap strip, relative to the part's folder: the merge
  * stacks these into the video, texture arrays and sun-hours maps of the whole frames. */
@@ -35,5 +37,20 @@ void tile_json(char *dst, size_t size, const tile_part *t);
  * on allocation failure (*failed = 1). malloc'ed. */
 char *tile_deferred_json(const daybake_scene *sc, int *failed);
 char *tile_staging_json(const tile_part *t, int channels, int first, int last, int *failed);
+
+/* The whole map's overview (one streamed pass) and its figures as a heightmap without samples
+ * (for the models and the manifest); a map with holes to fill is refused (terrain.nodata_hole). */
+daybake_status tile_overview(const daybake_scene *sc, terrain_source *src, terrain_overview *ov, daybake_heightmap *stats,
+                             daybake_error *err);
+
+/* The window of rows [*w0, *w1) that frames first..last of the part need: the strip plus, toward
+ * each frame's sun, every row whose terrain can shadow the strip (README "Tiled bakes": the
+ * halo), at least 2 rows each side. *worst_frame: the frame with the widest halo (-1 none). */
+daybake_status tile_window_rows(const daybake_scene *sc, const terrain_overview *ov, const tile_part *t, int soft,
+                                const daybake_sun_frame *frames, int first, int last, int *w0, int *w1,
+                                int *worst_frame, int *worst_rows, daybake_error *err);
+
+/* The notice of the process's peak memory at the end of a part. */
+void tile_notice_peak(const daybake_bake_options *opt, const tile_part *t);
 
 #endif

@@ -268,14 +268,30 @@ static GDALDataType gdal_type(terrain_sample_type t) {
   return GDT_Float64;
 }
 
+/* Rows row0 .. row0 + rows - 1 of band `band` (rows 0: all of them), read through one RasterIO
+ * of that window: GDAL reads only the blocks (COG tiles, VRT sources) the window touches. */
+static daybake_status read_band_rows(GDALDatasetH ds, const char *path, int band, long long max_samples, int row0,
+                                     int rows, terrain_image *img, db_gdal_msgs *m, daybake_error *err);
+
 static daybake_status read_band(GDALDatasetH ds, const char *path, int band, long long max_samples,
                                 terrain_image *img, db_gdal_msgs *m, daybake_error *err) {
+  return read_band_rows(ds, path, band, max_samples, 0, 0, img, m, err);
+}
+
+static daybake_status read_band_rows(GDALDatasetH ds, const char *path, int band, long long max_samples, int row0,
+                                     int rows, terrain_image *img, db_gdal_msgs *m, daybake_error *err) {
   int nb = GDALGetRasterCount(ds);
   if (band < 1 || band > nb)
     return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d: heightmap '%s' has %d band(s)", band, path, nb);
   int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
   if (w <= 0 || h <= 0)
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' has no samples (%d x %d)", path, w, h);
+  if (rows > 0) {
+    if (row0 < 0 || row0 + rows > h)
+      return db_fail(err, DAYBAKE_E_INVALID, "terrain: heightmap '%s' has %d rows, not rows %d..%d", path, h, row0,
+                     row0 + rows - 1);
+    h = rows;
+  }
   long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   if ((double)w * (double)h > (double)limit)
     return db_fail(err, DAYBAKE_E_INVALID,
@@ -290,7 +306,7 @@ static daybake_status read_band(GDALDatasetH ds, const char *path, int band, lon
   size_t n = (size_t)w * (size_t)h, elem = terrain_sample_size(type);
   void *data = db_alloc(n, elem, err);
   if (!data) return db_fail_prefix(err, "terrain: heightmap '%s': ", path);
-  if (GDALRasterIO(b, GF_Read, 0, 0, w, h, data, w, h, gdal_type(type), 0, 0) != CE_None) {
+  if (GDALRasterIO(b, GF_Read, 0, rows > 0 ? row0 : 0, w, h, data, w, h, gdal_type(type), 0, 0) != CE_None) {
     free(data);
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: cannot read the samples of heightmap '%s' band %d: %s", path, band,
                    db_gdal_text(m));
@@ -317,6 +333,25 @@ daybake_status terrain_gdal_read_band(const char *path, int band, long long max_
     st = db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is not a raster GDAL can open: %s", path, db_gdal_text(&m));
   } else {
     st = read_band(ds, path, band, max_samples, img, &m, err);
+    GDALClose(ds);
+  }
+  db_gdal_end();
+  return st;
+}
+
+daybake_status terrain_gdal_read_rows(const char *path, int band, long long max_samples, int row0, int rows,
+                                      terrain_image *img, int *height, daybake_error *err) {
+  memset(img, 0, sizeof *img);
+  db_gdal_msgs m;
+  db_gdal_begin(&m);
+  GDALDatasetH ds = open_raster(path);
+  daybake_status st;
+  if (!ds) {
+    st = db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is not a raster GDAL can open: %s", path, db_gdal_text(&m));
+  } else {
+    *height = GDALGetRasterYSize(ds);
+    st = rows > 0 ? read_band_rows(ds, path, band, max_samples, row0, rows, img, &m, err) : DAYBAKE_OK;
+    if (rows <= 0) img->width = GDALGetRasterXSize(ds);
     GDALClose(ds);
   }
   db_gdal_end();

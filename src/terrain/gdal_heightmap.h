@@ -16,4 +16,10 @@ int terrain_gdal_should_read(const char *path, int band);
 daybake_status terrain_gdal_read_band(const char *path, int band, long long max_samples, terrain_image *img,
                                       daybake_error *err);
 
+/* Rows row0 .. row0 + rows - 1 of the band, full width (a GDAL window: only the file blocks it
+ * touches are read); max_samples bounds width x rows. *height is the file's row count; rows 0
+ * reads nothing and sets img->width and *height only. */
+daybake_status terrain_gdal_read_rows(const char *path, int band, long long max_samples, int row0, int rows,
+                                      terrain_image *img, int *height, daybake_error *err);
+
 #endif

@@ -281,20 +281,10 @@ static void generate_row(float *row, int width, int j, double inv, int step, int
   *hi = rhi;
 }
 
-daybake_status daybake_heightmap_generate(int width, int height, uint64_t seed,
-                                          const daybake_terrain_options *opt,
-                                          daybake_heightmap *out, daybake_error *err) {
-  if (!out) return db_fail(err, DAYBAKE_E_INVALID, "terrain: no heightmap to generate into");
-  memset(out, 0, sizeof *out);
-  terrain_resolved r;
-  daybake_status st = terrain_resolve_options(opt, 1, &r, err);
-  if (st != DAYBAKE_OK) return db_fail_prefix(err, "generated terrain: ");
-  st = terrain_check_size(width, height, "generated terrain", err);
-  if (st != DAYBAKE_OK) return st;
-  const int periodic = opt ? opt->periodic : 0;
-  if (periodic != 0 && periodic != 1)
-    return db_fail(err, DAYBAKE_E_INVALID, "generated terrain: periodic %d must be 0 or 1", periodic);
-
+/* Every sample is a function of (i, j) and the seed alone, so any rows can be made on their own
+ * (a tile's window); only the [0, 1] normalisation needs the whole map's raw range. */
+daybake_status terrain_generate_raw(int width, int height, uint64_t seed, int periodic, int row0, int rows,
+                                    float *h, float *lo_out, float *hi_out, daybake_error *err) {
   gen_seeds s;
   uint64_t state = seed;
   for (int o = 0; o < GEN_MAX_OCTAVES; o++) {
@@ -316,10 +306,6 @@ daybake_status daybake_heightmap_generate(int width, int height, uint64_t seed,
   gen_torus torus;
   if (periodic) torus_init(&torus, width, height, inv);
 
-  size_t n = (size_t)width * (size_t)height;
-  float *h = db_alloc(n, sizeof(float), err);
-  if (!h) return db_fail_prefix(err, "generated terrain %d x %d: ", width, height);
-
   /* warp nodes every `step` columns: a power of two near 1/64 of the warp's shortest wavelength */
   int step = 1;
   while (step < 64 && (double)(2 * step) * 64.0 <= (double)side / GEN_FEATURES / 4.0) step *= 2;
@@ -335,28 +321,50 @@ daybake_status daybake_heightmap_generate(int width, int height, uint64_t seed,
       nomem = 1;
     }
 #pragma omp for schedule(dynamic, 16)
-    for (int j = 0; j < height; j++) {
+    for (int j = row0; j < row0 + rows; j++) {
       if (!usable) continue;
-      generate_row(h + (size_t)j * (size_t)width, width, j, inv, step, octaves, &s, periodic ? &torus : NULL, nodes, &lo,
-                   &hi);
+      generate_row(h + (size_t)(j - row0) * (size_t)width, width, j, inv, step, octaves, &s, periodic ? &torus : NULL,
+                   nodes, &lo, &hi);
     }
     free(nodes);
   }
-  if (nomem) {
+  if (nomem) return db_fail(err, DAYBAKE_E_NOMEM, "generated terrain %d x %d: cannot allocate a row buffer", width, height);
+  *lo_out = lo;
+  *hi_out = hi;
+  return DAYBAKE_OK;
+}
+
+daybake_status daybake_heightmap_generate(int width, int height, uint64_t seed,
+                                          const daybake_terrain_options *opt,
+                                          daybake_heightmap *out, daybake_error *err) {
+  if (!out) return db_fail(err, DAYBAKE_E_INVALID, "terrain: no heightmap to generate into");
+  memset(out, 0, sizeof *out);
+  terrain_resolved r;
+  daybake_status st = terrain_resolve_options(opt, 1, &r, err);
+  if (st != DAYBAKE_OK) return db_fail_prefix(err, "generated terrain: ");
+  st = terrain_check_size(width, height, "generated terrain", err);
+  if (st != DAYBAKE_OK) return st;
+  const int periodic = opt ? opt->periodic : 0;
+  if (periodic != 0 && periodic != 1)
+    return db_fail(err, DAYBAKE_E_INVALID, "generated terrain: periodic %d must be 0 or 1", periodic);
+  size_t n = (size_t)width * (size_t)height;
+  float *h = db_alloc(n, sizeof(float), err);
+  if (!h) return db_fail_prefix(err, "generated terrain %d x %d: ", width, height);
+  float lo, hi;
+  if ((st = terrain_generate_raw(width, height, seed, periodic, 0, height, h, &lo, &hi, err)) != DAYBAKE_OK) {
     free(h);
-    return db_fail(err, DAYBAKE_E_NOMEM, "generated terrain %d x %d: cannot allocate a row buffer", width, height);
+    return st;
   }
 
   /* stored = (raw - min) / (max - min) spans [0, 1] exactly, so height_scale is the relief */
   const double raw_lo = lo, raw_span = (double)hi - (double)lo;
   const double scale = r.scale, offset = r.offset;
-  const double base = scale > 0.0 ? offset : offset + scale;
+  const double base = terrain_generated_base(scale, offset);
   float fmax = 0.0f;
   long long nn = (long long)n;
 #pragma omp parallel for reduction(max : fmax) schedule(static)
   for (long long k = 0; k < nn; k++) {
-    double stored = raw_span > 0.0 ? ((double)h[k] - raw_lo) / raw_span : 0.0;
-    float v = (float)(stored * scale + offset - base);
+    float v = terrain_generated_height(h[k], raw_lo, raw_span, scale, offset, base);
     h[k] = v;
     fmax = v > fmax ? v : fmax;
   }

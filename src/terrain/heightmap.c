@@ -101,6 +101,15 @@ static inline double stored_at(const void *data, terrain_sample_type type, size_
   return NAN;
 }
 
+int terrain_sample_height(const void *data, terrain_sample_type type, size_t k, const terrain_resolved *r, double *h) {
+  double nodata = r->nodata;
+  if (type == TERRAIN_SAMPLE_F32 && fabs(nodata) < (double)FLT_MAX + 0x1p103) nodata = (double)(float)nodata;
+  double s = stored_at(data, type, k);
+  if (!isfinite(s) || (r->has_nodata && s == nodata)) return 0;
+  *h = s * r->scale + r->offset;
+  return isfinite(*h);
+}
+
 /* Turns stored samples into a heightmap: h = stored*scale + offset in double, the minimum finite
  * h becomes the base, and each sample keeps (h - base) as float; `what` names the source. */
 static daybake_status build_heights(const void *data, terrain_sample_type type, int width, int height,

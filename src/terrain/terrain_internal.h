@@ -27,4 +27,21 @@ daybake_status terrain_check_size(int width, int height, const char *what, dayba
  * Deterministic (fixed order, independent of thread count). Sets hm->holes to 0. */
 daybake_status terrain_fill_holes(daybake_heightmap *hm, daybake_error *err);
 
+/* Raw values (before the [0, 1] normalisation) of rows row0 .. row0 + rows - 1 of the generated
+ * map (daybake_heightmap_generate), into h (rows x width); *lo and *hi their min and max. */
+daybake_status terrain_generate_raw(int width, int height, uint64_t seed, int periodic, int row0, int rows,
+                                    float *h, float *lo, float *hi, daybake_error *err);
+/* A generated sample's height above base from its raw value and the whole map's raw range. */
+static inline double terrain_generated_base(double scale, double offset) { return scale > 0.0 ? offset : offset + scale; }
+static inline float terrain_generated_height(float raw, double raw_lo, double raw_span, double scale, double offset,
+                                             double base) {
+  double stored = raw_span > 0.0 ? ((double)raw - raw_lo) / raw_span : 0.0;
+  return (float)(stored * scale + offset - base);
+}
+
+/* Sample k of data as build_heights reads it: 1 and *h = stored * scale + offset (metres) when
+ * present, 0 for NaN, infinite and nodata samples (and a height that overflows). */
+#include "terrain/oiio_heightmap.h"
+int terrain_sample_height(const void *data, terrain_sample_type type, size_t k, const terrain_resolved *r, double *h);
+
 #endif

@@ -15,7 +15,10 @@
  * over it would take ~(relief / tan el) / step steps at low sun. */
 static int march_sample(const daybake_heightmap *hm, daybake_edge e, const surf_ray *r, double step_m,
                         double d_max, int soft, double tan_lo, double tan_hi, double *horizon) {
-  const double W1 = (double)(hm->width - 1), H1 = (double)(hm->height - 1);
+  const double W1 = (double)(hm->width - 1), H1 = (double)(surf_map_rows(hm) - 1);
+  /* A window of a taller map (tiled bakes): past its rows nothing can shadow (the tile's halo). */
+  const double Zlo = hm->row0 > 0 ? (double)hm->row0 : -INFINITY;
+  const double Zhi = hm->map_height > 0 && hm->row0 + hm->height < hm->map_height ? (double)(hm->row0 + hm->height - 1) : INFINITY;
   const double hmax = hm->hmax;
   const double tan_stop = soft ? tan_lo : r->tan_el;
   double best = -INFINITY;
@@ -29,6 +32,7 @@ static int march_sample(const daybake_heightmap *hm, daybake_edge e, const surf_
     /* A step that lands on the map's edge line may round a hair outside it (3 - 3*dy/dy). */
     if (X < 0 && X > -1e-9) X = 0; else if (X > W1 && X < W1 + 1e-9) X = W1;
     if (Z < 0 && Z > -1e-9) Z = 0; else if (Z > H1 && Z < H1 + 1e-9) Z = H1;
+    if (!(Z >= Zlo && Z <= Zhi)) break;
     if (!(X >= 0 && X <= W1 && Z >= 0 && Z <= H1)) {
       if (e == DAYBAKE_EDGE_OPEN) break;
       if (e == DAYBAKE_EDGE_CLAMP) {

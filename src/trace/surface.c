@@ -69,6 +69,15 @@ static int walk_axis_check(walk_axis *a, long n, daybake_edge e) {
   return 1;
 }
 
+/* The row axis of a walk (map rows): as walk_axis_check, and it ends where the walk leaves the
+ * window hm holds inside the map (daybake_heightmap.row0). */
+static int walk_row_check(walk_axis *a, const daybake_heightmap *hm, daybake_edge e) {
+  if (a->cell >= hm->row0 && a->cell + 1 < hm->row0 + hm->height) return 1;
+  long H = surf_map_rows(hm);
+  if (a->cell >= 0 && a->cell + 1 < H) return 0;
+  return walk_axis_check(a, H, e);
+}
+
 /* Walk setup shared by the hard test and the horizon. */
 typedef struct walk {
   walk_axis x, z;
@@ -78,7 +87,7 @@ typedef struct walk {
 static void walk_init(walk *w, const daybake_heightmap *hm, daybake_edge e, const surf_ray *r,
                       double d_start) {
   walk_axis_init(&w->x, r->i0, r->pu, d_start, hm->width, e);
-  walk_axis_init(&w->z, r->j0, r->pv, d_start, hm->height, e);
+  walk_axis_init(&w->z, r->j0, r->pv, d_start, surf_map_rows(hm), e);
   w->d0 = d_start;
 }
 
@@ -111,12 +120,15 @@ size_t surf_blockmax_bytes(int width, int height) {
   return total;
 }
 
+/* A window (daybake_heightmap.row0) gets the blocks of the whole map, so that its walks skip as
+ * the map's do, but holds only the block rows its cells fall in, each block's maximum taken over
+ * the corner samples the window has (a walk never meets the others: it ends at the window). */
 daybake_status surf_blockmax_build(surf_blockmax *bm, const daybake_heightmap *hm, daybake_edge e,
                                    daybake_error *err) {
-  long W = hm->width, H = hm->height;
+  long W = hm->width, H = hm->height, Hm = surf_map_rows(hm), r0 = hm->row0;
   memset(bm, 0, sizeof *bm);
   bm->ncx = e == DAYBAKE_EDGE_WRAP ? W : W - 1;
-  bm->ncz = e == DAYBAKE_EDGE_WRAP ? H : H - 1;
+  bm->ncz = e == DAYBAKE_EDGE_WRAP ? Hm : Hm - 1;
   for (int k = 0; k < 4; k++) bm->edge_max[k] = -INFINITY;
   for (long j = 0; j < H; j++) {
     const float *row = hm->h + (size_t)j * (size_t)W;
@@ -125,45 +137,55 @@ daybake_status surf_blockmax_build(surf_blockmax *bm, const daybake_heightmap *h
   }
   for (long i = 0; i < W; i++) {
     float a = hm->h[i], b = hm->h[(size_t)(H - 1) * (size_t)W + (size_t)i];
-    if (a > bm->edge_max[2]) bm->edge_max[2] = a;
-    if (b > bm->edge_max[3]) bm->edge_max[3] = b;
+    if (r0 == 0 && a > bm->edge_max[2]) bm->edge_max[2] = a;
+    if (r0 + H == Hm && b > bm->edge_max[3]) bm->edge_max[3] = b;
   }
   if (bm->ncx <= 0 || bm->ncz <= 0) return DAYBAKE_OK;
+  /* Cells (map rows) the window holds: r0 .. r0 + H - 2 (all of them for the map itself). */
+  long c_lo = r0, c_hi = hm->map_height > 0 ? r0 + H - 2 : bm->ncz - 1;
+  if (c_hi < c_lo) c_hi = c_lo;
   for (int L = 0; L < SURF_BLOCK_LEVELS; L++) {
     surf_blockmax_level *lv = &bm->lv[L];
     lv->nbx = blockmax_count(bm->ncx, L);
     lv->nbz = blockmax_count(bm->ncz, L);
     /* A level of one block (or fewer than two along both axes) skips no more than hmax does. */
     if (L > 0 && lv->nbx < 2 && lv->nbz < 2) { lv->nbx = lv->nbz = 0; break; }
-    lv->max = db_alloc((size_t)lv->nbx * (size_t)lv->nbz, sizeof(float), err);
+    const long B = (long)SURF_BLOCK << (3 * L);
+    lv->bz0 = c_lo / B;
+    lv->nbz_held = (c_hi / B < lv->nbz - 1 ? c_hi / B : lv->nbz - 1) - lv->bz0 + 1;
+    lv->max = db_alloc((size_t)lv->nbx * (size_t)lv->nbz_held, sizeof(float), err);
     if (!lv->max) { surf_blockmax_free(bm); return DAYBAKE_E_NOMEM; }
     bm->levels = L + 1;
     if (L == 0) {
-      for (long bz = 0; bz < lv->nbz; bz++)
+      for (long bz = lv->bz0; bz < lv->bz0 + lv->nbz_held; bz++)
         for (long bx = 0; bx < lv->nbx; bx++) {
           float m = -INFINITY;
           long i1 = (bx + 1) * SURF_BLOCK < bm->ncx ? (bx + 1) * SURF_BLOCK : bm->ncx;
           long j1 = (bz + 1) * SURF_BLOCK < bm->ncz ? (bz + 1) * SURF_BLOCK : bm->ncz;
+          long ja = bz * SURF_BLOCK > r0 ? bz * SURF_BLOCK : r0;
+          if (j1 > r0 + H - 1 && hm->map_height > 0) j1 = r0 + H - 1;
           /* Corner samples of cells bx*B .. i1-1: columns bx*B .. i1 (wrapped for wrap). */
-          for (long j = bz * SURF_BLOCK; j <= j1; j++)
+          for (long j = ja; j <= j1; j++)
             for (long i = bx * SURF_BLOCK; i <= i1; i++) {
-              double v = surf_sample(hm, e, i, j);
+              double v = surf_sample(hm, e, i, j - r0);
               if (v > m) m = (float)v;
             }
-          lv->max[bz * lv->nbx + bx] = m;
+          lv->max[(bz - lv->bz0) * lv->nbx + bx] = m;
         }
     } else {
       /* The union of the 8 x 8 finer blocks' corner samples is exactly this block's. */
       const surf_blockmax_level *fine = &bm->lv[L - 1];
-      for (long bz = 0; bz < lv->nbz; bz++)
+      for (long bz = lv->bz0; bz < lv->bz0 + lv->nbz_held; bz++)
         for (long bx = 0; bx < lv->nbx; bx++) {
           float m = -INFINITY;
-          for (long fz = bz * 8; fz < bz * 8 + 8 && fz < fine->nbz; fz++)
+          for (long fz = bz * 8; fz < bz * 8 + 8 && fz < fine->bz0 + fine->nbz_held; fz++) {
+            if (fz < fine->bz0) continue;
             for (long fx = bx * 8; fx < bx * 8 + 8 && fx < fine->nbx; fx++) {
-              float v = fine->max[fz * fine->nbx + fx];
+              float v = fine->max[(fz - fine->bz0) * fine->nbx + fx];
               if (v > m) m = v;
             }
-          lv->max[bz * lv->nbx + bx] = m;
+          }
+          lv->max[(bz - lv->bz0) * lv->nbx + bx] = m;
         }
     }
   }
@@ -174,7 +196,7 @@ void surf_blockmax_free(surf_blockmax *bm) {
   for (int L = 0; L < SURF_BLOCK_LEVELS; L++) {
     free(bm->lv[L].max);
     bm->lv[L].max = NULL;
-    bm->lv[L].nbx = bm->lv[L].nbz = 0;
+    bm->lv[L].nbx = bm->lv[L].nbz = bm->lv[L].bz0 = bm->lv[L].nbz_held = 0;
   }
   bm->levels = 0;
 }
@@ -194,7 +216,8 @@ static inline int walk_block(const walk *w, const surf_blockmax *bm, int L, long
   long fz = cz >= 0 && cz < bm->ncz ? cz : surf_wrap_index(cz, H);
   if (fx >= bm->ncx || fz >= bm->ncz) return 0;
   long bx = fx >> sh, bz = fz >> sh;
-  *max = lv->max[bz * lv->nbx + bx];
+  if (bz < lv->bz0 || bz >= lv->bz0 + lv->nbz_held) return 0;
+  *max = lv->max[(bz - lv->bz0) * lv->nbx + bx];
   long lfx = bx * B, lfz = bz * B;
   long hfx = lfx + B < bm->ncx ? lfx + B : bm->ncx;
   long hfz = lfz + B < bm->ncz ? lfz + B : bm->ncz;
@@ -275,10 +298,10 @@ int surf_ray_shadowed_accel(const daybake_heightmap *hm, daybake_edge e, const s
     /* Above the highest sample (the dropped surface only sinks further): nothing can be hit. */
     double rh = r->h0 + r->tan_el * d0 + r->inv_2r * d0 * d0;
     if (rh >= hmax) return 0;
-    if (!walk_axis_check(&w.x, hm->width, e) || !walk_axis_check(&w.z, hm->height, e)) return 0;
+    if (!walk_axis_check(&w.x, hm->width, e) || !walk_row_check(&w.z, hm, e)) return 0;
     if (rh >= walk_surface_cap(&w, bm, hmax)) return 0;
     long lo[2], hi[2];
-    if (walk_clear_block(&w, bm, hm->width, hm->height, rh, lo, hi) && walk_skip_block(&w, lo, hi) > d0) continue;
+    if (walk_clear_block(&w, bm, hm->width, surf_map_rows(hm), rh, lo, hi) && walk_skip_block(&w, lo, hi) > d0) continue;
     double d1 = w.x.next < w.z.next ? w.x.next : w.z.next;
     if (d1 > d_max) d1 = d_max;
     if (d1 < d0) d1 = d0;
@@ -343,14 +366,14 @@ double surf_ray_horizon_accel(const daybake_heightmap *hm, daybake_edge e, const
      * curvature turns it up, past d = -tan_lo / (2 inv_2r)): nothing later beats tan_lo. */
     if ((tan_lo >= 0 || (r->inv_2r > 0 && 2 * r->inv_2r * d0 >= -tan_lo)) &&
         r->h0 + tan_lo * d0 + r->inv_2r * d0 * d0 >= hmax) return best;
-    if (!walk_axis_check(&w.x, hm->width, e) || !walk_axis_check(&w.z, hm->height, e)) return best;
+    if (!walk_axis_check(&w.x, hm->width, e) || !walk_row_check(&w.z, hm, e)) return best;
     if ((tan_lo >= 0 || (r->inv_2r > 0 && 2 * r->inv_2r * d0 >= -tan_lo)) &&
         r->h0 + tan_lo * d0 + r->inv_2r * d0 * d0 >= walk_surface_cap(&w, bm, hmax)) return best;
     /* A block whose maximum lies below the line of slope s = max(best, tan_lo) >= 0 from here on
      * holds no point with a larger slope (nor one that matters below tan_lo). */
     long lo[2], hi[2];
     double s_cut = best > tan_lo ? best : tan_lo;
-    if (s_cut >= 0 && walk_clear_block(&w, bm, hm->width, hm->height, r->h0 + s_cut * d0 + r->inv_2r * d0 * d0, lo, hi) &&
+    if (s_cut >= 0 && walk_clear_block(&w, bm, hm->width, surf_map_rows(hm), r->h0 + s_cut * d0 + r->inv_2r * d0 * d0, lo, hi) &&
         walk_skip_block(&w, lo, hi) > d0)
       continue;
     double d1 = w.x.next < w.z.next ? w.x.next : w.z.next;

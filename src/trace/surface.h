@@ -56,17 +56,31 @@ static inline double surf_sample(const daybake_heightmap *hm, daybake_edge e, lo
   return hm->h[(size_t)jj * (size_t)hm->width + (size_t)ii];
 }
 
-/* Corners of cell (ci, cj): c[0] = (ci, cj), c[1] = (ci+1, cj), c[2] = (ci, cj+1),
- * c[3] = (ci+1, cj+1). Returns 1 when the patch is present (all four finite), else 0. */
+/* Rows of the map hm is a window of (hm itself when it is none). */
+static inline long surf_map_rows(const daybake_heightmap *hm) {
+  return hm->map_height > 0 ? hm->map_height : hm->height;
+}
+
+/* Index in hm->h's rows of map row j under edge mode e; -1 when absent: open and outside the map,
+ * or outside the window hm holds (the tile's halo guarantees that nothing there matters). */
+static inline long surf_row_index(const daybake_heightmap *hm, daybake_edge e, long j) {
+  long jj = surf_axis_index(j, surf_map_rows(hm), e) - hm->row0;
+  return jj >= 0 && jj < hm->height ? jj : -1;
+}
+
+/* Corners of cell (ci, cj), cj a map row (see daybake_heightmap.row0): c[0] = (ci, cj),
+ * c[1] = (ci+1, cj), c[2] = (ci, cj+1), c[3] = (ci+1, cj+1). Returns 1 when the patch is
+ * present (all four finite), else 0. */
 static inline int surf_cell_corners(const daybake_heightmap *hm, daybake_edge e, long ci, long cj,
                                     double c[4]) {
   long W = hm->width, H = hm->height;
   long i0, i1, j0, j1;
+  cj -= hm->row0;
   if (ci >= 0 && ci + 1 < W && cj >= 0 && cj + 1 < H) {
     i0 = ci; i1 = ci + 1; j0 = cj; j1 = cj + 1;
   } else {
     i0 = surf_axis_index(ci, W, e); i1 = surf_axis_index(ci + 1, W, e);
-    j0 = surf_axis_index(cj, H, e); j1 = surf_axis_index(cj + 1, H, e);
+    j0 = surf_row_index(hm, e, cj + hm->row0); j1 = surf_row_index(hm, e, cj + hm->row0 + 1);
     if (i0 < 0 || i1 < 0 || j0 < 0 || j1 < 0) return 0;
   }
   const float *r0 = hm->h + (size_t)j0 * (size_t)W, *r1 = hm->h + (size_t)j1 * (size_t)W;
@@ -87,10 +101,11 @@ static inline long surf_cell_of(double X, long n, daybake_edge e) {
   return c;
 }
 
-/* Surface height at fractional index position (X, Z): NaN where there is no surface. With the
- * open edge the map is [0, W-1] x [0, H-1]; a 1-sample-wide axis interpolates along the other. */
+/* Surface height at fractional index position (X, Z), Z in map rows: NaN where there is no
+ * surface. With the open edge the map is [0, W-1] x [0, H-1]; a 1-sample-wide axis interpolates
+ * along the other. */
 static inline double surf_height_at(const daybake_heightmap *hm, daybake_edge e, double X, double Z) {
-  long W = hm->width, H = hm->height;
+  long W = hm->width, H = surf_map_rows(hm);
   if (e == DAYBAKE_EDGE_OPEN &&
       (!(X >= 0) || !(Z >= 0) || X > (double)(W - 1) || Z > (double)(H - 1))) return NAN;
   if (e == DAYBAKE_EDGE_CLAMP) {
@@ -144,11 +159,12 @@ static inline int surf_quad_positive(double a, double b, double c, double tlen) 
 #define SURF_AXIS_EPS 1e-12
 static inline double surf_snap_axis(double v) { return fabs(v) < SURF_AXIS_EPS ? 0.0 : v; }
 
-/* Sun of one frame as the surface walkers need it, plus the ray of sample (i, j). */
+/* Sun of one frame as the surface walkers need it, plus the ray of sample (i, j) of hm->h (j0 is
+ * the map row, j + hm->row0, so that a window's walks round as the whole map's). */
 static inline void surf_ray_init(surf_ray *r, const daybake_heightmap *hm, double east, double south,
                                  double tan_el, double earth_radius_eff_m, long i, long j) {
   r->i0 = (double)i;
-  r->j0 = (double)j;
+  r->j0 = (double)(j + hm->row0);
   r->h0 = hm->h[(size_t)j * (size_t)hm->width + (size_t)i];
   r->pu = surf_snap_axis(east) / hm->dx;
   r->pv = surf_snap_axis(south) / hm->dy;
@@ -187,8 +203,10 @@ double surf_ray_horizon(const daybake_heightmap *hm, daybake_edge e, const surf_
 #define SURF_BLOCK 8 /* walk_block shifts by 3 (L + 1): a power of two, 8 */
 #define SURF_BLOCK_LEVELS 4
 typedef struct surf_blockmax_level {
-  long nbx, nbz; /* blocks along x, z */
-  float *max;    /* nbx * nbz maxima over the corner samples of each block's cells; -Inf if none */
+  long nbx, nbz; /* blocks along x, z (of the whole map, so that a window's levels are its) */
+  long bz0, nbz_held; /* a window holds block rows bz0 .. bz0 + nbz_held - 1 (all for a map) */
+  float *max;    /* nbx * nbz_held maxima over the corner samples of each block's cells (those
+                    in the window); -Inf if none */
 } surf_blockmax_level;
 typedef struct surf_blockmax {
   long ncx, ncz; /* cells along x, z inside the map: W-1, H-1 (open, clamp) or W, H (wrap) */
