@@ -36,6 +36,7 @@ check_tiles() {
 }
 common=(--set sun.step=90 --set light.method=reference --set output.video= --set output.texture_array=)
 check_tiles gen3 3 "${common[@]}" --set terrain.size=150
+check_tiles march3 3 "${common[@]}" --set terrain.size=120 --set light.method=march
 check_tiles gen7 7 "${common[@]}" --set terrain.size=150 --set light.soft=true --set terrain.edge=clamp
 
 # Deferred outputs: a part writes none of them, but one float staging lightmap per frame.
@@ -52,6 +53,7 @@ oiiotool --info "$t/def/staging/lightmap_0006.exr" | grep -q "96 x *48, 1 channe
 [ -f "$t/def/manifest_t0000-of-0002_0002-0003.json" ] || fail "no manifest_t0000-of-0002_0002-0003.json"
 
 # Refused, naming the flag or key, and nothing written.
+oiiotool --pattern constant:color=5 64x64 1 -d float --fill:color=nan 2x2+30+30 -o "$t/holes.tif"
 refused() {
   local want=$1; shift
   local out; if out=$("$DAYBAKE_BIN" bake --set terrain.size=64 --set sun.step=120 --out "$t/bad" "$@" 2>&1); then fail "accepted: $*"; fi
@@ -64,4 +66,6 @@ refused --tile --tile 1/x
 refused --tile --tile 0/65
 refused terrain.edge --tile 0/2 --set terrain.edge=wrap
 refused light.sky --tile 0/2 --set light.sky=svf
+refused terrain.memory_budget --tile 0/2 --set terrain.memory_budget=0.05
+refused terrain.nodata_hole --tile 0/2 --set terrain.heightmap="$t/holes.tif" --set terrain.cell_size=10
 echo "ok: tile parts equal the whole-map bake's rows"
