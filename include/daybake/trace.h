@@ -60,6 +60,10 @@ typedef struct daybake_trace_options {
                                 d^2 / (2 R_eff) over horizontal distance d; 0: flat Earth */
   int threads;               /* threads one call uses: 0 = OpenMP's default for the calling
                                 thread (omp_get_max_threads()), 1 = the calling thread alone */
+  int rows_first, rows_count; /* rows_count > 0: only rows rows_first .. + rows_count - 1 of the
+                                heightmap are wanted (a tile's strip in its window); methods that
+                                trace samples on their own (reference, march) leave the other
+                                rows 0, the sweeps trace them all */
 } daybake_trace_options;
 
 /* method SWEEPFAST (the default, chosen from the measured trade in the README), edge OPEN, hard

@@ -577,7 +577,9 @@ static daybake_status tile_window(const daybake_scene *sc, const daybake_bake_op
   bake_pipeline_plan(threads, count, n * (size_t)m->channels * sizeof(float), &workers, &tthreads, &in_flight);
   double bytes = (double)daybake_heightmap_bytes(W, rows) + (double)daybake_tracer_bytes(to->method, W, rows, to) +
                  (double)terrain_overview_bytes(&st->ov) + (double)n * sizeof(float) * m->channels * in_flight +
-                 (double)n * sizeof(float) * workers * (m->channels == 3 ? 2 : 1);
+                 (double)n * sizeof(float) * workers * (m->channels == 3 ? 2 : 1) +
+                 /* the outputs' converted copies of the strip, one per frame in flight */
+                 (double)W * st->tile.rows * sizeof(float) * m->channels * in_flight;
   double mib = bytes / 1048576.0;
   notice(opt, "tile %d/%d: rows %d..%d of %d; window rows %d..%d (halo %d north, %d south%s%s); terrain %s; "
          "planned memory %.1f MiB", st->tile.index, st->tile.count, st->tile.row0, st->tile.row0 + st->tile.rows - 1,
@@ -673,6 +675,10 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     stats->workers = workers;
     stats->trace_threads = to.threads;
     stats->in_flight = in_flight;
+  }
+  if (st.tile.count) { /* the halo's rows are only read */
+    to.rows_first = st.tile.row0 - w0;
+    to.rows_count = st.tile.rows;
   }
   if ((s = daybake_tracer_create(&st.hm, &to, &st.tracer, err)) != DAYBAKE_OK) goto fail;
   {

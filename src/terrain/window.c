@@ -16,7 +16,7 @@
 #include "terrain/terrain_internal.h"
 #include "terrain/window.h"
 
-#define CHUNK_SAMPLES (8LL << 20) /* samples per streamed chunk of the overview pass */
+#define CHUNK_SAMPLES (4LL << 20) /* samples per streamed chunk of the overview pass */
 #define MAX_BLOCKS (1L << 20)     /* overview blocks: 8 MiB of maxima and minima at most */
 
 void terrain_overview_free(terrain_overview *ov) {

@@ -4,6 +4,7 @@
  * highest sample, or when it leaves an open map. Soft shadows use the largest elevation angle
  * seen on the march as the horizon. Samples are independent (OpenMP, deterministic). */
 #include <math.h>
+#include <string.h>
 
 #include "trace/trace_internal.h"
 #include "trace/surface.h"
@@ -76,8 +77,15 @@ static daybake_status march_shadow(void *state, const daybake_heightmap *hm,
   const double cells = opt->march_step_cells > 0 ? opt->march_step_cells : 1.0;
   const double step_m = cells / hypot(surf_snap_axis(sun->east) / hm->dx, surf_snap_axis(sun->south) / hm->dy);
 
+  long j0 = 0, j1 = H;
+  if (opt->rows_count > 0 && opt->rows_first >= 0 && opt->rows_first + opt->rows_count <= H) {
+    j0 = opt->rows_first;
+    j1 = j0 + opt->rows_count;
+    memset(visibility, 0, (size_t)j0 * (size_t)W * sizeof *visibility);
+    memset(visibility + (size_t)j1 * (size_t)W, 0, (size_t)(H - j1) * (size_t)W * sizeof *visibility);
+  }
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
-  for (long j = 0; j < H; j++) {
+  for (long j = j0; j < j1; j++) {
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;
       if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }

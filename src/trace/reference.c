@@ -4,6 +4,7 @@
  * azimuth and the visible fraction of the sun's disk above it. Samples are independent, so the
  * OpenMP loop gives the same bytes for any thread count. */
 #include <math.h>
+#include <string.h>
 #include <stdlib.h>
 
 #include "trace/trace_internal.h"
@@ -43,8 +44,15 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
   const double tan_lo = tan(db_rad(el - r_deg));
   const double tan_hi = el + r_deg >= 90 ? INFINITY : tan(db_rad(el + r_deg));
 
+  long j0 = 0, j1 = H;
+  if (opt->rows_count > 0 && opt->rows_first >= 0 && opt->rows_first + opt->rows_count <= H) {
+    j0 = opt->rows_first;
+    j1 = j0 + opt->rows_count;
+    memset(visibility, 0, (size_t)j0 * (size_t)W * sizeof *visibility);
+    memset(visibility + (size_t)j1 * (size_t)W, 0, (size_t)(H - j1) * (size_t)W * sizeof *visibility);
+  }
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
-  for (long j = 0; j < H; j++) {
+  for (long j = j0; j < j1; j++) {
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;
       if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }

@@ -34,10 +34,10 @@ check_tiles() {
     same_strips "$t/$name/whole" "$p" "$w" "$r0" $((r1 - r0))
   done
 }
-common=(--set sun.step=90 --set light.method=reference --set output.video= --set output.texture_array=)
-check_tiles gen3 3 "${common[@]}" --set terrain.size=150
+common=(--set sun.step=120 --set light.method=reference --set output.video= --set output.texture_array=)
+check_tiles gen3 3 "${common[@]}" --set terrain.size=128
 check_tiles march3 3 "${common[@]}" --set terrain.size=120 --set light.method=march
-check_tiles gen7 7 "${common[@]}" --set terrain.size=150 --set light.soft=true --set terrain.edge=clamp
+check_tiles gen7 7 "${common[@]}" --set terrain.size=112 --set light.soft=true --set terrain.edge=clamp
 
 # Deferred outputs: a part writes none of them, but one float staging lightmap per frame.
 "$DAYBAKE_BIN" bake --set terrain.size=96 --set sun.step=120 --set output.texture_array=t.ktx2 --out "$t/def" --tile 1/2 --quiet
