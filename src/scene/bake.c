@@ -54,21 +54,25 @@ static void notice(const daybake_bake_options *opt, const char *fmt, ...) {
   opt->notice(opt->user, buf);
 }
 
+void scene_terrain_options(const daybake_scene *sc, daybake_terrain_options *to) {
+  daybake_terrain_options_default(to);
+  to->cell_size = sc->terrain.cell_size;
+  to->cell_size_y = sc->terrain.cell_size_y;
+  to->height_scale = sc->terrain.height_scale;
+  to->height_offset = sc->terrain.height_offset;
+  to->has_nodata = sc->terrain.has_nodata;
+  to->nodata = sc->terrain.nodata;
+  to->nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
+  to->band = sc->terrain.band;
+}
+
 daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
                                   daybake_error *err) {
   daybake_terrain_options to;
-  daybake_terrain_options_default(&to);
-  to.cell_size = sc->terrain.cell_size;
-  to.cell_size_y = sc->terrain.cell_size_y;
-  to.height_scale = sc->terrain.height_scale;
-  to.height_offset = sc->terrain.height_offset;
-  to.has_nodata = sc->terrain.has_nodata;
-  to.nodata = sc->terrain.nodata;
-  to.nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
+  scene_terrain_options(sc, &to);
   to.max_samples = max_samples;
   /* A repeating surface needs a generated map that repeats too, or every tile border is a seam. */
   to.periodic = sc->terrain.edge == DAYBAKE_EDGE_WRAP;
-  to.band = sc->terrain.band;
   daybake_status s;
   if (sc->terrain.heightmap[0]) {
     s = daybake_heightmap_load(sc->terrain.heightmap, &to, hm, err);

@@ -38,6 +38,8 @@ void scene_geo_free(scene_geo *geo);
 const daybake_raster_geo *scene_raster_geo(const scene_geo *geo, const daybake_heightmap *hm, int holes_kept,
                                            daybake_raster_geo *out);
 
+/* The terrain options a scene's keys give (no limits, not periodic). */
+void scene_terrain_options(const daybake_scene *sc, daybake_terrain_options *to);
 /* max_samples, max_frames: the limits (0 = the defaults in daybake/error.h). */
 daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
                                   daybake_error *err);

@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 
 #include "core/internal.h"
+#include "scene/bake_internal.h"
 #include "scene/tile.h"
 
 daybake_status tile_part_init(int index, int count, int width, int height, tile_part *t, daybake_error *err) {
@@ -89,16 +90,7 @@ char *tile_staging_json(const tile_part *t, int channels, int first, int last, i
 daybake_status tile_overview(const daybake_scene *sc, terrain_source *src, terrain_overview *ov, daybake_heightmap *stats,
                              daybake_error *err) {
   memset(src, 0, sizeof *src);
-  daybake_terrain_options *to = &src->opt;
-  daybake_terrain_options_default(to);
-  to->cell_size = sc->terrain.cell_size;
-  to->cell_size_y = sc->terrain.cell_size_y;
-  to->height_scale = sc->terrain.height_scale;
-  to->height_offset = sc->terrain.height_offset;
-  to->has_nodata = sc->terrain.has_nodata;
-  to->nodata = sc->terrain.nodata;
-  to->nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
-  to->band = sc->terrain.band;
+  scene_terrain_options(sc, &src->opt);
   src->path = sc->terrain.heightmap;
   src->size = sc->terrain.size;
   src->seed = sc->terrain.seed;

@@ -268,15 +268,10 @@ static GDALDataType gdal_type(terrain_sample_type t) {
   return GDT_Float64;
 }
 
-/* Rows row0 .. row0 + rows - 1 of band `band` (rows 0: all of them), read through one RasterIO
+/* Rows row0 .. row0 + rows - 1 of band `band` (rows < 0: all of them), read through one RasterIO
  * of that window: GDAL reads only the blocks (COG tiles, VRT sources) the window touches. */
 static daybake_status read_band_rows(GDALDatasetH ds, const char *path, int band, long long max_samples, int row0,
                                      int rows, terrain_image *img, db_gdal_msgs *m, daybake_error *err);
-
-static daybake_status read_band(GDALDatasetH ds, const char *path, int band, long long max_samples,
-                                terrain_image *img, db_gdal_msgs *m, daybake_error *err) {
-  return read_band_rows(ds, path, band, max_samples, 0, 0, img, m, err);
-}
 
 static daybake_status read_band_rows(GDALDatasetH ds, const char *path, int band, long long max_samples, int row0,
                                      int rows, terrain_image *img, db_gdal_msgs *m, daybake_error *err) {
@@ -324,19 +319,8 @@ static daybake_status read_band_rows(GDALDatasetH ds, const char *path, int band
 
 daybake_status terrain_gdal_read_band(const char *path, int band, long long max_samples, terrain_image *img,
                                       daybake_error *err) {
-  memset(img, 0, sizeof *img);
-  db_gdal_msgs m;
-  db_gdal_begin(&m);
-  GDALDatasetH ds = open_raster(path);
-  daybake_status st;
-  if (!ds) {
-    st = db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is not a raster GDAL can open: %s", path, db_gdal_text(&m));
-  } else {
-    st = read_band(ds, path, band, max_samples, img, &m, err);
-    GDALClose(ds);
-  }
-  db_gdal_end();
-  return st;
+  int height;
+  return terrain_gdal_read_rows(path, band, max_samples, 0, -1, img, &height, err);
 }
 
 daybake_status terrain_gdal_read_rows(const char *path, int band, long long max_samples, int row0, int rows,
@@ -350,8 +334,8 @@ daybake_status terrain_gdal_read_rows(const char *path, int band, long long max_
     st = db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is not a raster GDAL can open: %s", path, db_gdal_text(&m));
   } else {
     *height = GDALGetRasterYSize(ds);
-    st = rows > 0 ? read_band_rows(ds, path, band, max_samples, row0, rows, img, &m, err) : DAYBAKE_OK;
-    if (rows <= 0) img->width = GDALGetRasterXSize(ds);
+    st = rows != 0 ? read_band_rows(ds, path, band, max_samples, row0, rows, img, &m, err) : DAYBAKE_OK;
+    if (rows == 0) img->width = GDALGetRasterXSize(ds);
     GDALClose(ds);
   }
   db_gdal_end();

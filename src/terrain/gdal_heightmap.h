@@ -18,7 +18,7 @@ daybake_status terrain_gdal_read_band(const char *path, int band, long long max_
 
 /* Rows row0 .. row0 + rows - 1 of the band, full width (a GDAL window: only the file blocks it
  * touches are read); max_samples bounds width x rows. *height is the file's row count; rows 0
- * reads nothing and sets img->width and *height only. */
+ * reads nothing and sets img->width and *height only; rows < 0 reads every row. */
 daybake_status terrain_gdal_read_rows(const char *path, int band, long long max_samples, int row0, int rows,
                                       terrain_image *img, int *height, daybake_error *err);
 

@@ -64,7 +64,7 @@ static daybake_status march_shadow(void *state, const daybake_heightmap *hm,
                                    float *visibility, daybake_error *err) {
   (void)state;
   (void)err;
-  const long W = hm->width, H = hm->height;
+  const long W = hm->width;
   const daybake_edge e = opt->edge;
   const int soft = opt->soft;
   const double r_deg = opt->sun_radius_deg > 0 ? opt->sun_radius_deg : DAYBAKE_SUN_RADIUS_DEG;
@@ -77,13 +77,8 @@ static daybake_status march_shadow(void *state, const daybake_heightmap *hm,
   const double cells = opt->march_step_cells > 0 ? opt->march_step_cells : 1.0;
   const double step_m = cells / hypot(surf_snap_axis(sun->east) / hm->dx, surf_snap_axis(sun->south) / hm->dy);
 
-  long j0 = 0, j1 = H;
-  if (opt->rows_count > 0 && opt->rows_first >= 0 && opt->rows_first + opt->rows_count <= H) {
-    j0 = opt->rows_first;
-    j1 = j0 + opt->rows_count;
-    memset(visibility, 0, (size_t)j0 * (size_t)W * sizeof *visibility);
-    memset(visibility + (size_t)j1 * (size_t)W, 0, (size_t)(H - j1) * (size_t)W * sizeof *visibility);
-  }
+  long j0, j1;
+  trace_rows(opt, hm, visibility, &j0, &j1);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
   for (long j = j0; j < j1; j++) {
     for (long i = 0; i < W; i++) {

@@ -33,7 +33,7 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
                                        float *visibility, daybake_error *err) {
   (void)err;
   const surf_blockmax *bm = state;
-  const long W = hm->width, H = hm->height;
+  const long W = hm->width;
   const daybake_edge e = opt->edge;
   const int soft = opt->soft;
   const double r_deg = opt->sun_radius_deg > 0 ? opt->sun_radius_deg : DAYBAKE_SUN_RADIUS_DEG;
@@ -44,13 +44,8 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
   const double tan_lo = tan(db_rad(el - r_deg));
   const double tan_hi = el + r_deg >= 90 ? INFINITY : tan(db_rad(el + r_deg));
 
-  long j0 = 0, j1 = H;
-  if (opt->rows_count > 0 && opt->rows_first >= 0 && opt->rows_first + opt->rows_count <= H) {
-    j0 = opt->rows_first;
-    j1 = j0 + opt->rows_count;
-    memset(visibility, 0, (size_t)j0 * (size_t)W * sizeof *visibility);
-    memset(visibility + (size_t)j1 * (size_t)W, 0, (size_t)(H - j1) * (size_t)W * sizeof *visibility);
-  }
+  long j0, j1;
+  trace_rows(opt, hm, visibility, &j0, &j1);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
   for (long j = j0; j < j1; j++) {
     for (long i = 0; i < W; i++) {

@@ -124,6 +124,17 @@ daybake_status daybake_tracer_prepare(daybake_tracer *t, const double *azimuths_
   return t->ops->prepare(t->state, t->hm, &t->opt, azimuths_deg, count, err);
 }
 
+void trace_rows(const daybake_trace_options *opt, const daybake_heightmap *hm, float *visibility, long *j0, long *j1) {
+  const long W = hm->width, H = hm->height;
+  *j0 = 0;
+  *j1 = H;
+  if (!(opt->rows_count > 0 && opt->rows_first >= 0 && opt->rows_first + opt->rows_count <= H)) return;
+  *j0 = opt->rows_first;
+  *j1 = *j0 + opt->rows_count;
+  memset(visibility, 0, (size_t)*j0 * (size_t)W * sizeof *visibility);
+  memset(visibility + (size_t)*j1 * (size_t)W, 0, (size_t)(H - *j1) * (size_t)W * sizeof *visibility);
+}
+
 void trace_visibility_all_lit(const daybake_heightmap *hm, float *visibility) {
   const size_t n = (size_t)hm->width * (size_t)hm->height;
   for (size_t k = 0; k < n; k++) visibility[k] = isnan(hm->h[k]) ? 0.0f : 1.0f;
