@@ -54,21 +54,25 @@ static void notice(const daybake_bake_options *opt, const char *fmt, ...) {
   opt->notice(opt->user, buf);
 }
 
+void scene_terrain_options(const daybake_scene *sc, daybake_terrain_options *to) {
+  daybake_terrain_options_default(to);
+  to->cell_size = sc->terrain.cell_size;
+  to->cell_size_y = sc->terrain.cell_size_y;
+  to->height_scale = sc->terrain.height_scale;
+  to->height_offset = sc->terrain.height_offset;
+  to->has_nodata = sc->terrain.has_nodata;
+  to->nodata = sc->terrain.nodata;
+  to->nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
+  to->band = sc->terrain.band;
+}
+
 daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
                                   daybake_error *err) {
   daybake_terrain_options to;
-  daybake_terrain_options_default(&to);
-  to.cell_size = sc->terrain.cell_size;
-  to.cell_size_y = sc->terrain.cell_size_y;
-  to.height_scale = sc->terrain.height_scale;
-  to.height_offset = sc->terrain.height_offset;
-  to.has_nodata = sc->terrain.has_nodata;
-  to.nodata = sc->terrain.nodata;
-  to.nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
+  scene_terrain_options(sc, &to);
   to.max_samples = max_samples;
   /* A repeating surface needs a generated map that repeats too, or every tile border is a seam. */
   to.periodic = sc->terrain.edge == DAYBAKE_EDGE_WRAP;
-  to.band = sc->terrain.band;
   daybake_status s;
   if (sc->terrain.heightmap[0]) {
     s = daybake_heightmap_load(sc->terrain.heightmap, &to, hm, err);
@@ -294,6 +298,9 @@ typedef struct bake_state {
   int staged;                      /* the part writes the staging lightmaps */
   char staging_sunh[DAYBAKE_PATH_MAX * 2 + 64];  /* the staged sun-hours sums, or "" */
   char staging_sunh_rel[DAYBAKE_PATH_MAX];
+  terrain_source src;              /* a tile part: the map it reads windows of */
+  terrain_overview ov;
+  daybake_heightmap whole;         /* a tile part: the whole map's figures (no samples) */
 } bake_state;
 
 static void bake_state_free(bake_state *st) {
@@ -306,6 +313,7 @@ static void bake_state_free(bake_state *st) {
   free(st->eff);
   scene_geo_free(&st->geo);
   sun_hours_free(st->sunh);
+  terrain_overview_free(&st->ov);
 }
 
 /* The sun-hours maps are written once, at the end of the span; nothing is on disk before. */
@@ -334,8 +342,9 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
   if (!failed) strcpy(st->sunh_json, j.data);
   db_buf_free(&j);
   if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "output.sun_hours: manifest entry too long");
-  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm.width, st->hm.height,
-                        &st->sunh, err);
+  /* A tile part sums only its strip's rows (the pipeline adds from the strip's first row). */
+  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm.width,
+                        st->tile.count ? st->tile.rows : st->hm.height, &st->sunh, err);
 }
 
 static daybake_status open_images(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err);
@@ -623,6 +632,40 @@ static daybake_status tile_manifest_members(bake_state *st, int channels, int fi
   return s;
 }
 
+/* A tile part's window: the rows its frames' halo needs, checked against terrain.memory_budget
+ * (heightmap, tracer and frame buffers as the pipeline will plan them) before it is loaded. */
+static daybake_status tile_window(const daybake_scene *sc, const daybake_bake_options *opt, const scene_models *m,
+                                  const daybake_trace_options *to, int threads, int count, int first, int last,
+                                  bake_state *st, int *w0, int *w1, daybake_error *err) {
+  int worst, worst_rows;
+  daybake_status s = tile_window_rows(sc, &st->ov, &st->tile, m->soft, st->frames, first, last, w0, w1, &worst,
+                                      &worst_rows, err);
+  if (s != DAYBAKE_OK) return s;
+  int rows = *w1 - *w0, W = st->ov.width, workers, tthreads, in_flight;
+  size_t n = (size_t)W * (size_t)rows;
+  bake_pipeline_plan(threads, count, n * (size_t)m->channels * sizeof(float), &workers, &tthreads, &in_flight);
+  double bytes = (double)daybake_heightmap_bytes(W, rows) + (double)daybake_tracer_bytes(to->method, W, rows, to) +
+                 (double)terrain_overview_bytes(&st->ov) + (double)n * sizeof(float) * m->channels * in_flight +
+                 (double)n * sizeof(float) * workers * (m->channels == 3 ? 2 : 1) +
+                 /* the outputs' converted copies of the strip, one per frame in flight */
+                 (double)W * st->tile.rows * sizeof(float) * m->channels * in_flight;
+  double mib = bytes / 1048576.0;
+  notice(opt, "tile %d/%d: rows %d..%d of %d; window rows %d..%d (halo %d north, %d south%s%s); terrain %s; "
+         "planned memory %.1f MiB", st->tile.index, st->tile.count, st->tile.row0, st->tile.row0 + st->tile.rows - 1,
+         st->ov.height, *w0, *w1 - 1, st->tile.row0 - *w0, *w1 - st->tile.row0 - st->tile.rows,
+         worst >= 0 ? ", widest for frame " : "", worst >= 0 ? st->frames[worst].utc_text : "", st->ov.reader, mib);
+  if (sc->terrain.memory_budget > 0 && mib > sc->terrain.memory_budget)
+    return db_fail(err, DAYBAKE_E_INVALID,
+                   "terrain.memory_budget: tile %d/%d needs rows %d..%d (%d rows of %d samples%s%s, %d frames in flight), "
+                   "%.1f MiB, more than the budget of %.1f MiB: raise terrain.memory_budget, use more tiles (--tile I/N "
+                   "with a larger N, or a smaller terrain.tile) or fewer --threads", st->tile.index, st->tile.count, *w0,
+                   *w1 - 1, rows, W, worst >= 0 ? "; the halo of frame " : "",
+                   worst >= 0 ? st->frames[worst].utc_text : "", in_flight, mib, sc->terrain.memory_budget);
+  if ((s = terrain_window_load(&st->src, &st->ov, *w0, rows, opt->max_image_samples, &st->hm, err)) != DAYBAKE_OK)
+    return db_fail_prefix(err, "%s: ", st->src.path[0] ? "terrain.heightmap" : "terrain (generated)");
+  return DAYBAKE_OK;
+}
+
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
   daybake_bake_options opt;
@@ -665,15 +708,24 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   char suffix[64] = "";
   if (ranged) snprintf(suffix, sizeof suffix, "_%04d-%04d", first, last);
 
-  if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK) goto fail;
-  if ((s = tile_part_init(opt.tile_index, opt.tile_count, st.hm.width, st.hm.height, &st.tile, err)) != DAYBAKE_OK ||
-      (s = tile_check_scene(sc, &st.tile, err)) != DAYBAKE_OK)
-    goto fail;
+  if (opt.tile_count > 1) {
+    /* A tile part reads the whole map once, streamed, for its overview; then only its window. */
+    tile_part probe = {.index = opt.tile_index, .count = opt.tile_count};
+    if ((s = tile_check_scene(sc, &probe, err)) != DAYBAKE_OK ||
+        (s = tile_overview(sc, &st.src, &st.ov, &st.whole, err)) != DAYBAKE_OK ||
+        (s = tile_part_init(opt.tile_index, opt.tile_count, st.whole.width, st.whole.height, &st.tile, err)) != DAYBAKE_OK)
+      goto fail;
+  } else {
+    if ((s = scene_load_terrain(sc, opt.max_image_samples, &st.hm, err)) != DAYBAKE_OK ||
+        (s = tile_part_init(opt.tile_index, opt.tile_count, st.hm.width, st.hm.height, &st.tile, err)) != DAYBAKE_OK)
+      goto fail;
+  }
+  const daybake_heightmap *map = st.tile.count ? &st.whole : &st.hm; /* the whole map's figures */
   char manifest_suffix[96];
   snprintf(manifest_suffix, sizeof manifest_suffix, "%s", suffix);
   if (st.tile.count) tile_manifest_suffix(manifest_suffix, sizeof manifest_suffix, &st.tile, suffix);
   scene_models models;
-  scene_decide_models(sc, &st.hm, st.frames, nframes, &models);
+  scene_decide_models(sc, map, st.frames, nframes, &models);
   notice(&opt, "refraction %s: %s", models.refraction ? "on" : "off", models.refraction_why);
   notice(&opt, "curvature %s: %s", models.curvature ? "on" : "off", models.curvature_why);
   notice(&opt, "soft shadows %s: %s", models.soft ? "on" : "off", models.soft_why);
@@ -682,14 +734,20 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
 
   daybake_trace_options to;
   scene_trace_options(sc, &models, &to);
-  int workers, in_flight;
-  bake_pipeline_plan(threads, count, (size_t)st.hm.width * (size_t)st.hm.height * (size_t)models.channels * sizeof(float),
+  int workers, in_flight, w0 = 0, w1 = map->height;
+  if (st.tile.count && (s = tile_window(sc, &opt, &models, &to, threads, count, first, last, &st, &w0, &w1, err)) != DAYBAKE_OK)
+    goto fail;
+  bake_pipeline_plan(threads, count, (size_t)map->width * (size_t)(w1 - w0) * (size_t)models.channels * sizeof(float),
                      &workers, &to.threads, &in_flight);
   if (stats) {
     stats->threads = threads;
     stats->workers = workers;
     stats->trace_threads = to.threads;
     stats->in_flight = in_flight;
+  }
+  if (st.tile.count) { /* the halo's rows are only read */
+    to.rows_first = st.tile.row0 - w0;
+    to.rows_count = st.tile.rows;
   }
   if ((s = daybake_tracer_create(&st.hm, &to, &st.tracer, err)) != DAYBAKE_OK) goto fail;
   {
@@ -766,7 +824,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
       char buf[512];
       snprintf(buf, sizeof buf,
                "{\"width\": %d, \"height\": %d, \"dx\": %.10g, \"dy\": %.10g, \"base_m\": %.10g, \"relief_m\": %.10g, \"holes\": %zu}",
-               st.hm.width, st.hm.height, st.hm.dx, st.hm.dy, st.hm.base, (double)st.hm.hmax - st.hm.hmin, st.hm.holes);
+               map->width, map->height, map->dx, map->dy, map->base, (double)map->hmax - map->hmin, map->holes);
       s = daybake_manifest_set(st.manifest, "terrain", buf, err);
     }
     if (s == DAYBAKE_OK) {
@@ -796,7 +854,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     .first = first, .last = last, .sinks = st.sinks, .nsinks = st.nsinks, .images = st.images,
     .manifest = st.manifest, .workers = workers, .trace_threads = to.threads, .in_flight = in_flight,
     .opt = &opt, .result = result, .sunh = st.sunh, .day_frames = nframes,
-    .strip_row0 = st.tile.count ? st.tile.row0 : 0, .strip_rows = st.tile.count ? st.tile.rows : 0,
+    .strip_row0 = st.tile.count ? st.tile.row0 - w0 : 0, .strip_rows = st.tile.count ? st.tile.rows : 0,
   };
   if (stats) stats->load_s = now_s() - t_call;
   s = bake_pipeline_run(&pl, &done, &listed, err);
@@ -806,13 +864,14 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
     daybake_raster_geo geo;
     char span[128];
     snprintf(span, sizeof span, "%s .. %s (%d frames)", st.frames[first].utc_text, st.frames[last].utc_text, count);
-    if (st.staged) s = sun_hours_write_partial(st.sunh, st.tile.row0, st.tile.rows, st.staging_sunh, err);
+    if (st.staged) s = sun_hours_write_partial(st.sunh, 0, st.tile.rows, st.staging_sunh, err);
     else if ((s = sun_hours_write(st.sunh, st.hm.holes ? st.hm.h : NULL, scene_raster_geo(&st.geo, &st.hm, 0, &geo), span, err)) == DAYBAKE_OK)
       s = daybake_manifest_set(st.manifest, "sun_hours", st.sunh_json, err);
     if (s != DAYBAKE_OK) goto fail_output;
   }
   s = daybake_manifest_close(st.manifest, 1, err);
   st.manifest = NULL;
+  if (st.tile.count) tile_notice_peak(&opt, &st.tile);
   db_folder_unlock(dir, lock_fd, 1); /* the PID inside is no output: same inputs, same files */
   bake_state_free(&st);
   if (stats) stats->wall_s = now_s() - t_call;

@@ -124,9 +124,11 @@ static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slo
     if ((s = trace_slope_threads(hm, sc->terrain.normals, sc->terrain.edge, az, el, in->trace_threads, slope, err)) != DAYBAKE_OK)
       return s;
     /* Before the compose, which overwrites a grey frame's slope term in place. */
-    if (in->sunh)
-      sun_hours_add(in->sunh, vis, slope, sun_hours_frame_weight(in->frames, in->day_frames, i),
+    if (in->sunh) { /* a tile part sums its strip's rows only */
+      size_t strip = (size_t)in->strip_row0 * (size_t)hm->width;
+      sun_hours_add(in->sunh, vis + strip, slope + strip, sun_hours_frame_weight(in->frames, in->day_frames, i),
                     daybake_sun_direct_normal(f->utc, f->pos.elevation_true_deg, sc->sun.site_elevation, sc->light.turbidity));
+    }
     lightmap_compose(&light, vis, slope, in->svf, holes, n, in->trace_threads, slot->lm);
   } else {
     lightmap_compose(&light, NULL, NULL, in->svf, holes, n, in->trace_threads, slot->lm);

@@ -4,6 +4,7 @@
  * azimuth and the visible fraction of the sun's disk above it. Samples are independent, so the
  * OpenMP loop gives the same bytes for any thread count. */
 #include <math.h>
+#include <string.h>
 #include <stdlib.h>
 
 #include "trace/trace_internal.h"
@@ -32,7 +33,7 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
                                        float *visibility, daybake_error *err) {
   (void)err;
   const surf_blockmax *bm = state;
-  const long W = hm->width, H = hm->height;
+  const long W = hm->width;
   const daybake_edge e = opt->edge;
   const int soft = opt->soft;
   const double r_deg = opt->sun_radius_deg > 0 ? opt->sun_radius_deg : DAYBAKE_SUN_RADIUS_DEG;
@@ -43,8 +44,10 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
   const double tan_lo = tan(db_rad(el - r_deg));
   const double tan_hi = el + r_deg >= 90 ? INFINITY : tan(db_rad(el + r_deg));
 
+  long j0, j1;
+  trace_rows(opt, hm, visibility, &j0, &j1);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
-  for (long j = 0; j < H; j++) {
+  for (long j = j0; j < j1; j++) {
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;
       if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }
