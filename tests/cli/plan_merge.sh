@@ -1,11 +1,13 @@
 # End to end: daybake plan + its jobs + daybake merge give the bytes of a single-process bake
 # (frames, manifest checksums, video, KTX2, atlas, sun hours), for frame ranges and for row strips x
-# ranges; and a merge whose parts are missing, incomplete, damaged or of another scene names each
-# with its rerun command, exits 3 and writes nothing, then completes once that part is rerun.
+# ranges (the exact reference method, so that tile parts are the whole bake's rows by the tile
+# contract; other methods' tiles stay within their bounds, not bytes); and a merge whose parts are
+# missing, incomplete, damaged or of another scene names each with its rerun command, exits 3 and
+# writes nothing, then completes once that part is rerun.
 source "$(dirname "$0")/common.sh"
 t=$(scratch plan_merge)
 cd "$t"
-common=(--set terrain.size=72 --set sun.step=150 --set output.texture_array=t.ktx2,t.atlas.png
+common=(--set terrain.size=72 --set sun.step=150 --set light.method=reference --set output.texture_array=t.ktx2,t.atlas.png
         --set output.sun_hours=sun.tif --set output.irradiation=irr.tif)
 sums() { grep -o '"checksum": *"[0-9a-f]\{32\}"' "$1" | sed 's/.*"\([0-9a-f]*\)"$/\1/'; }
 same_bake() { # whole merged: every file a single-process bake writes, the same bytes

@@ -2,7 +2,7 @@
 # with its own key and socket, slurmctld and slurmd from a generated slurm.conf on random ports),
 # submits a plan of 4 row strips x 2 frame ranges as one job array (`sbatch --array=0-7`, each
 # task running its line of jobs.txt), waits, merges, and compares the merged bake with a
-# single-process bake of the same preset. The daemons are stopped and their folder removed on
+# single-process bake of the same preset (the reference method: tiles exact by the tile contract). The daemons are stopped and their folder removed on
 # every way out. Skipped (77) only where slurm-wlm or munge is missing or the daemons cannot start.
 source "$(dirname "$0")/../cli/common.sh"
 for p in munged slurmctld slurmd sbatch sinfo squeue; do
@@ -82,7 +82,7 @@ done
 [ "$up" = 1 ] || skip "the one-node cluster did not come up: $(tail -5 "$d"/log/*.log 2>/dev/null)"
 
 cd "$t"
-common=(--set terrain.size=80 --set sun.step=150 --set output.texture_array=t.ktx2 --set output.sun_hours=sun.tif)
+common=(--set terrain.size=80 --set sun.step=150 --set light.method=reference --set output.texture_array=t.ktx2 --set output.sun_hours=sun.tif)
 "$DAYBAKE_BIN" bake "${common[@]}" --out whole --quiet
 "$DAYBAKE_BIN" plan "${common[@]}" --tiles 4 --ranges 2 --out bake >/dev/null 2>&1
 jobs=$(grep -c ' bake ' bake/jobs.txt)

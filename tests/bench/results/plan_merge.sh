@@ -2,7 +2,8 @@
 # Regenerates plan_merge.txt, the README's "Beyond one machine" figures: a whole bake against the
 # same scene as a 2 strips x 2 ranges plan whose jobs run one after another, then its merge, each
 # with wall time and peak memory (GNU time), interleaved for ROUNDS rounds on the same machine; the
-# merged outputs are compared with the whole bake's. Usage: plan_merge.sh [DAYBAKE_BINARY] [ROUNDS]
+# merged outputs are compared with the whole bake's (the default sweepfast's tiles are within its
+# bound, not bytes: the frames where they differ are listed). Usage: plan_merge.sh [DAYBAKE_BINARY] [ROUNDS]
 # [SIZE] (not a ctest script: it takes minutes).
 set -euo pipefail
 bin=$(realpath "${1:-$(dirname "$0")/../../../build/daybake}")
