@@ -46,5 +46,6 @@
 #include "daybake/video.h"
 #include "daybake/scene.h"
 #include "daybake/frame.h"
+#include "daybake/plan.h"
 
 #endif

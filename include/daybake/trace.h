@@ -68,6 +68,10 @@ typedef struct daybake_trace_options {
                                 was, for accuracy checks of maps too large to trace whole (the
                                 bench); copied by daybake_tracer_create. NULL = every row */
   int row_count;
+  int rows_first, rows_count; /* rows_count > 0: only rows rows_first .. + rows_count - 1 of the
+                                heightmap are wanted (a tile's strip in its window); methods that
+                                trace samples on their own (reference, march) leave the other
+                                rows 0, the sweeps trace them all */
 } daybake_trace_options;
 
 /* method SWEEPFAST (the default, chosen from the measured trade in the README), edge OPEN, hard

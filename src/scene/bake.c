@@ -40,21 +40,25 @@ static double now_s(void) {
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+void scene_terrain_options(const daybake_scene *sc, daybake_terrain_options *to) {
+  daybake_terrain_options_default(to);
+  to->cell_size = sc->terrain.cell_size;
+  to->cell_size_y = sc->terrain.cell_size_y;
+  to->height_scale = sc->terrain.height_scale;
+  to->height_offset = sc->terrain.height_offset;
+  to->has_nodata = sc->terrain.has_nodata;
+  to->nodata = sc->terrain.nodata;
+  to->nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
+  to->band = sc->terrain.band;
+}
+
 daybake_status scene_load_terrain(const daybake_scene *sc, long long max_samples, daybake_heightmap *hm,
                                   daybake_error *err) {
   daybake_terrain_options to;
-  daybake_terrain_options_default(&to);
-  to.cell_size = sc->terrain.cell_size;
-  to.cell_size_y = sc->terrain.cell_size_y;
-  to.height_scale = sc->terrain.height_scale;
-  to.height_offset = sc->terrain.height_offset;
-  to.has_nodata = sc->terrain.has_nodata;
-  to.nodata = sc->terrain.nodata;
-  to.nodata_mode = sc->terrain.nodata_hole ? DAYBAKE_NODATA_HOLE : DAYBAKE_NODATA_FILL;
+  scene_terrain_options(sc, &to);
   to.max_samples = max_samples;
   /* A repeating surface needs a generated map that repeats too, or every tile border is a seam. */
   to.periodic = sc->terrain.edge == DAYBAKE_EDGE_WRAP;
-  to.band = sc->terrain.band;
   daybake_status s;
   if (sc->terrain.heightmap[0]) {
     s = daybake_heightmap_load(sc->terrain.heightmap, &to, hm, err);
@@ -273,6 +277,12 @@ typedef struct bake_state {
   char sunh_json[4 * DAYBAKE_PATH_MAX + 64]; /* the manifest's "sun_hours" member */
   out_name named[MAX_SINKS + 4];
   int nnamed;
+  tile_part tile;                  /* count 0: the whole map */
+  int stage;                       /* a part for a merge (a tile, or --stage): see scene.h */
+  int staged;                      /* the part writes the staging lightmaps */
+  char staging_sunh[DAYBAKE_PATH_MAX * 2 + 64];  /* the staged sun-hours sums, or "" */
+  char staging_sunh_rel[DAYBAKE_PATH_MAX];
+  char manifest_suffix[96];        /* a tile part's "_tIIII-of-NNNN" and the range suffix */
   daybake_bake_options opt;
   const daybake_scene *sc;         /* fc's: the scene with the values its heightmap file declares */
   int threads, workers, trace_threads, in_flight;
@@ -319,14 +329,56 @@ static daybake_status open_sun_hours(const daybake_scene *sc, const char *dir, c
   if (!failed) strcpy(st->sunh_json, j.data);
   db_buf_free(&j);
   if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "output.sun_hours: manifest entry too long");
-  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm->width, st->hm->height,
-                        &st->sunh, err);
+  /* A tile part sums only its strip's rows (the pipeline adds from the strip's first row). */
+  return sun_hours_open(names[0][0] ? paths[0] : NULL, names[1][0] ? paths[1] : NULL, st->hm->width,
+                        st->tile.count ? st->tile.rows : st->hm->height, &st->sunh, err);
 }
+static daybake_status open_images(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err);
+
+/* A part for a merge (a tile, or daybake_bake_options.stage) writes its strip of the image
+ * sequence and, where the scene has outputs only the merge can write (video, texture arrays, sun
+ * hours), the scene-linear float32 lightmaps they are made from (lossless, so the merged outputs
+ * are the bytes a single-process bake writes) and its fixed-point sun-hours sums. */
+static daybake_status open_part_sinks(const daybake_scene *sc, const char *dir, const char *suffix, bake_state *st,
+                                      daybake_error *err) {
+  int failed = 0;
+  char *deferred = tile_deferred_json(sc, &failed);
+  free(deferred);
+  if (failed) return db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+  if (deferred) {
+    if (!strcmp(sc->output.images, TILE_STAGING_PATTERN))
+      return db_fail(err, DAYBAKE_E_INVALID, "output.images: '%s' is where a part keeps its staged lightmaps",
+                     sc->output.images);
+    daybake_image_options io = {0};
+    io.dir = dir;
+    io.pattern = TILE_STAGING_PATTERN;
+    io.bits = 32;
+    daybake_sink *k;
+    daybake_status s = daybake_sink_images_open(&io, &k, err);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "tile staging: ");
+    st->sinks[st->nsinks++] = k;
+    st->staged = 1;
+    if (sc->output.sun_hours[0] || sc->output.irradiation[0]) {
+      char part_suffix[96];
+      snprintf(part_suffix, sizeof part_suffix, "%s", suffix);
+      if (st->tile.count) tile_manifest_suffix(part_suffix, sizeof part_suffix, &st->tile, suffix);
+      snprintf(st->staging_sunh_rel, sizeof st->staging_sunh_rel, "staging/sun_hours%s.bin", part_suffix);
+      if ((s = join_out(st->staging_sunh, sizeof st->staging_sunh, dir, st->staging_sunh_rel, err)) != DAYBAKE_OK) return s;
+      st->named[st->nnamed] = (out_name){"the staged sun hours", ""};
+      snprintf(st->named[st->nnamed++].name, sizeof st->named[0].name, "%s", st->staging_sunh_rel);
+    }
+  }
+  daybake_status s = open_images(sc, dir, st, err);
+  if (s == DAYBAKE_OK && st->staging_sunh[0]) s = open_sun_hours(sc, dir, suffix, st, err);
+  return s;
+}
+
 
 static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m, const char *dir,
                                  const char *suffix, int nframes, bake_state *st, daybake_error *err) {
   daybake_status s;
   char path[DAYBAKE_PATH_MAX * 2];
+  if (st->tile.count || st->stage) return open_part_sinks(sc, dir, suffix, st, err);
   if (sc->output.video[0]) {
     char name[DAYBAKE_PATH_MAX];
     range_name(name, sizeof name, sc->output.video, suffix);
@@ -398,6 +450,12 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
   }
   /* The images sink comes last, so that a sink refusing the first frame (an encoder that cannot
    * take the size, an atlas that cannot be allocated) does so before any frame file exists. */
+  if ((s = open_images(sc, dir, st, err)) != DAYBAKE_OK) return s;
+  return open_sun_hours(sc, dir, suffix, st, err);
+}
+
+static daybake_status open_images(const daybake_scene *sc, const char *dir, bake_state *st, daybake_error *err) {
+  daybake_status s;
   if (sc->output.images[0]) {
     daybake_image_options io = {0};
     io.dir = dir;
@@ -407,12 +465,53 @@ static daybake_status open_sinks(const daybake_scene *sc, const scene_models *m,
     io.colorspace = nonempty(sc->output.image_colorspace);
     daybake_raster_geo geo;
     io.geo = scene_raster_geo(st->geo, st->hm, sc->terrain.nodata_hole, &geo);
+    if (io.geo && st->tile.count && geo.has_transform) /* the strip's first row */
+      geo.transform[3] += st->tile.row0 * geo.transform[5];
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "output.images: ");
     if (st->nsinks >= MAX_SINKS) return db_fail(err, DAYBAKE_E_INVALID, "output: too many files");
     st->sinks[st->nsinks++] = st->images;
   }
-  return open_sun_hours(sc, dir, suffix, st, err);
+  return DAYBAKE_OK;
 }
+daybake_status scene_open_day_outputs(const daybake_scene *sc, const scene_models *m, const char *dir, int width,
+                                      int height, int nframes, daybake_color_config *color, daybake_sink **sinks,
+                                      int *nsinks, int *atlas_cols, int *atlas_rows, daybake_error *err) {
+  *nsinks = 0;
+  bake_state st;
+  memset(&st, 0, sizeof st);
+  daybake_scene *only = db_alloc(1, sizeof *only, err);
+  if (!only) return DAYBAKE_E_NOMEM;
+  *only = *sc;
+  only->output.images[0] = only->output.sun_hours[0] = only->output.irradiation[0] = 0;
+  st.color = color;
+  daybake_heightmap frame = {0};
+  frame.width = width;
+  frame.height = height;
+  st.hm = &frame;
+  daybake_status s = open_sinks(only, m, dir, "", nframes, &st, err);
+  free(only);
+  if (s != DAYBAKE_OK) {
+    for (int i = 0; i < st.nsinks; i++) daybake_sink_free(st.sinks[i]);
+    return s;
+  }
+  for (int i = 0; i < st.nsinks; i++) sinks[i] = st.sinks[i];
+  *nsinks = st.nsinks;
+  *atlas_cols = st.atlas_cols;
+  *atlas_rows = st.atlas_rows;
+  return DAYBAKE_OK;
+}
+
+void scene_frame_info(const daybake_sun_frame *f, int index, daybake_frame_info *info) {
+  memset(info, 0, sizeof *info);
+  info->index = index;
+  info->utc = f->utc;
+  snprintf(info->utc_text, sizeof info->utc_text, "%s", f->utc_text);
+  snprintf(info->local_text, sizeof info->local_text, "%s", f->local_text);
+  info->azimuth_deg = f->pos.azimuth_deg;
+  info->elevation_deg = f->pos.elevation_deg;
+}
+
+
 
 /* Aborts every sink, the ones that keep partial output (the video) last, and adds what an abort
  * could not keep to the failure message. */
@@ -497,6 +596,32 @@ static size_t existing_prefix(const char *dir) {
   return 0;
 }
 
+/* The manifest members a merge reads: "tile" (a tile part), and "staging", "deferred" and
+ * "staging_sun_hours" when the scene has outputs only the merge writes. */
+static daybake_status tile_manifest_members(bake_state *st, int channels, int first, int last, daybake_error *err) {
+  char buf[256];
+  tile_json(buf, sizeof buf, &st->tile);
+  daybake_status s = st->tile.count ? daybake_manifest_set(st->manifest, "tile", buf, err) : DAYBAKE_OK;
+  if (s != DAYBAKE_OK || !st->staged) return s;
+  if (st->staging_sunh_rel[0]) {
+    db_buf b = {0};
+    db_buf_json_string(&b, st->staging_sunh_rel);
+    s = b.failed ? db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory")
+                 : daybake_manifest_set(st->manifest, "staging_sun_hours", b.data, err);
+    db_buf_free(&b);
+    if (s != DAYBAKE_OK) return s;
+  }
+  int failed = 0;
+  char *deferred = tile_deferred_json(st->sc, &failed);
+  char *staging = deferred ? tile_staging_json(&st->tile, channels, first, last, &failed) : NULL;
+  if (!deferred || !staging) s = db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
+  if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "deferred", deferred, err);
+  if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "staging", staging, err);
+  free(deferred);
+  free(staging);
+  return s;
+}
+
 /* Terrain, sun path, models, tracer and sky view: the frame context every frame renders through,
  * with the threads split between the frames traced at once and the tracer of each. */
 static daybake_status open_frame_context(const daybake_scene *scene_in, bake_state *st, daybake_bake_stats *stats,
@@ -510,8 +635,10 @@ static daybake_status open_frame_context(const daybake_scene *scene_in, bake_sta
   fo.max_frames = st->opt.max_frames;
   fo.notice = st->opt.notice;
   fo.user = st->opt.user;
-  daybake_status s = daybake_frame_context_create(scene_in, &fo, &st->fc, err);
+  daybake_status s = frame_context_create_part(scene_in, &fo, st->opt.tile_index, st->opt.tile_count, st->threads,
+                                               &st->fc, err);
   if (s != DAYBAKE_OK) return s;
+  st->tile = st->fc->tile;
   st->sc = st->fc->sc;
   st->models = st->fc->models;
   st->hm = &st->fc->hm;
@@ -523,6 +650,8 @@ static daybake_status open_frame_context(const daybake_scene *scene_in, bake_sta
   st->count = st->last - st->first + 1;
   if (!(st->opt.first_frame < 0 && st->opt.last_frame < 0))
     snprintf(st->suffix, sizeof st->suffix, "_%04d-%04d", st->first, st->last);
+  snprintf(st->manifest_suffix, sizeof st->manifest_suffix, "%s", st->suffix);
+  if (st->tile.count) tile_manifest_suffix(st->manifest_suffix, sizeof st->manifest_suffix, &st->tile, st->suffix);
   bake_pipeline_plan(st->threads, st->count,
                      (size_t)st->hm->width * (size_t)st->hm->height * (size_t)st->models.channels * sizeof(float),
                      &st->workers, &st->trace_threads, &st->in_flight);
@@ -563,9 +692,10 @@ static daybake_status check_inputs(const daybake_scene *scene_in, bake_state *st
   else snprintf(st->dir, sizeof st->dir, "output/%s", sc->name);
   /* Opening a sink checks its settings (extensions, colour spaces, codecs) without touching the
    * disk; the frame sizes and names are checked here too, all before the folder is made. */
+  st->stage = st->opt.stage;
   if ((s = open_sinks(sc, &st->models, st->dir, st->suffix, st->count, st, err)) != DAYBAKE_OK) return s;
-  char manifest_name[96];
-  snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", st->suffix);
+  char manifest_name[128];
+  snprintf(manifest_name, sizeof manifest_name, "manifest%s.json", st->manifest_suffix);
   if ((s = check_output_names(sc, st, manifest_name, st->first, st->last, err)) != DAYBAKE_OK) return s;
   return check_atlas_size(st, err);
 }
@@ -586,7 +716,7 @@ static daybake_status start_output(bake_state *st, daybake_error *err) {
 /* The manifest with everything known before the first frame: scene, models, terrain, range,
  * georeferencing, atlas layout. */
 static daybake_status open_manifest(bake_state *st, daybake_error *err) {
-  snprintf(st->manifest_path, sizeof st->manifest_path, "%s/manifest%s.json", st->dir, st->suffix);
+  snprintf(st->manifest_path, sizeof st->manifest_path, "%s/manifest%s.json", st->dir, st->manifest_suffix);
   char *scene_json = daybake_scene_to_json(st->sc);
   const char *models_json = st->fc->models_json;
   if (!scene_json) return db_fail(err, DAYBAKE_E_NOMEM, "manifest: out of memory");
@@ -594,7 +724,7 @@ static daybake_status open_manifest(bake_state *st, daybake_error *err) {
   if (s == DAYBAKE_OK) s = daybake_manifest_set(st->manifest, "models", models_json, err);
   if (s == DAYBAKE_OK) {
     char buf[512];
-    const daybake_heightmap *hm = st->hm;
+    const daybake_heightmap *hm = frame_context_map(st->fc); /* the whole map's figures */
     snprintf(buf, sizeof buf,
              "{\"width\": %d, \"height\": %d, \"dx\": %.10g, \"dy\": %.10g, \"base_m\": %.10g, \"relief_m\": %.10g, \"holes\": %zu}",
              hm->width, hm->height, hm->dx, hm->dy, hm->base, (double)hm->hmax - hm->hmin, hm->holes);
@@ -613,6 +743,7 @@ static daybake_status open_manifest(bake_state *st, daybake_error *err) {
     s = daybake_manifest_set(st->manifest, "atlas", buf, err);
   }
   free(scene_json);
+  if (s == DAYBAKE_OK && (st->tile.count || st->staged)) s = tile_manifest_members(st, st->models.channels, st->first, st->last, err);
   return s;
 }
 
@@ -628,6 +759,7 @@ static daybake_status run_frames(bake_state *st, daybake_bake_result *result, do
     .first = st->first, .last = st->last, .sinks = st->sinks, .nsinks = st->nsinks, .images = st->images,
     .manifest = st->manifest, .workers = st->workers, .trace_threads = st->trace_threads, .in_flight = st->in_flight,
     .opt = &st->opt, .result = result, .sunh = st->sunh, .day_frames = st->nframes,
+    .strip_row0 = st->tile.count ? st->tile.row0 - st->fc->w0 : 0, .strip_rows = st->tile.count ? st->tile.rows : 0,
   };
   if (stats) stats->load_s = now_s() - t_call;
   int done = 0;
@@ -643,6 +775,8 @@ static daybake_status write_sun_hours(bake_state *st, daybake_error *err) {
   char span[128];
   snprintf(span, sizeof span, "%s .. %s (%d frames)", st->frames[st->first].utc_text, st->frames[st->last].utc_text,
            st->count);
+  if (st->staged) return sun_hours_write_partial(st->sunh, 0, st->tile.count ? st->tile.rows : st->hm->height,
+                                                 st->staging_sunh, err);
   daybake_status s = sun_hours_write(st->sunh, st->hm->holes ? st->hm->h : NULL,
                                      scene_raster_geo(st->geo, st->hm, 0, &geo), span, err);
   if (s != DAYBAKE_OK) return s;
@@ -652,6 +786,7 @@ static daybake_status write_sun_hours(bake_state *st, daybake_error *err) {
 static daybake_status finish_output(bake_state *st, daybake_error *err) {
   daybake_status s = daybake_manifest_close(st->manifest, 1, err);
   st->manifest = NULL;
+  if (st->tile.count) tile_notice_peak(&st->opt, &st->tile);
   db_folder_unlock(st->dir, st->lock_fd, 1); /* the PID inside is no output: same inputs, same files */
   st->lock_fd = -1;
   return s;

@@ -11,6 +11,7 @@
 #include "core/internal.h"
 #include "scene/frame_internal.h"
 #include "scene/lightmap.h"
+#include "scene/pipeline.h"
 #include "trace/trace_internal.h"
 
 static double now_s(void) {
@@ -45,6 +46,7 @@ void daybake_frame_context_free(daybake_frame_context *ctx) {
   free(ctx->models_json);
   free(ctx->sc);
   scene_geo_free(&ctx->geo);
+  terrain_overview_free(&ctx->ov);
   free(ctx);
 }
 
@@ -53,6 +55,10 @@ static daybake_status make_tracer(daybake_frame_context *c, const daybake_frame_
   daybake_trace_options to;
   scene_trace_options(c->sc, &c->models, &to);
   to.threads = opt->threads;
+  if (c->tile.count) { /* the halo's rows are only read */
+    to.rows_first = c->tile.row0 - c->w0;
+    to.rows_count = c->tile.rows;
+  }
   daybake_status s = daybake_tracer_create(&c->hm, &to, &c->tracer, err);
   if (s != DAYBAKE_OK) return s;
   double *az = db_alloc((size_t)(c->last - c->first + 1), sizeof(double), err);
@@ -67,8 +73,46 @@ static daybake_status make_tracer(daybake_frame_context *c, const daybake_frame_
   return s;
 }
 
+/* A tile part's window: the rows its frames' halo needs, checked against terrain.memory_budget
+ * (heightmap, tracer and frame buffers as the pipeline will plan them) before it is loaded. */
+static daybake_status tile_window(daybake_frame_context *c, const daybake_frame_options *opt, int bake_threads,
+                                  daybake_error *err) {
+  const daybake_scene *sc = c->sc;
+  const scene_models *m = &c->models;
+  daybake_trace_options to;
+  scene_trace_options(sc, m, &to);
+  int worst, worst_rows;
+  daybake_status s = tile_window_rows(sc, &c->ov, &c->tile, m->soft, c->frames, c->first, c->last, &c->w0, &c->w1,
+                                      &worst, &worst_rows, err);
+  if (s != DAYBAKE_OK) return s;
+  int rows = c->w1 - c->w0, W = c->ov.width, workers, tthreads, in_flight;
+  size_t n = (size_t)W * (size_t)rows;
+  bake_pipeline_plan(bake_threads, c->last - c->first + 1, n * (size_t)m->channels * sizeof(float), &workers, &tthreads,
+                     &in_flight);
+  double bytes = (double)daybake_heightmap_bytes(W, rows) + (double)daybake_tracer_bytes(to.method, W, rows, &to) +
+                 (double)terrain_overview_bytes(&c->ov) + (double)n * sizeof(float) * m->channels * in_flight +
+                 (double)n * sizeof(float) * workers * (m->channels == 3 ? 2 : 1) +
+                 /* the outputs' converted copies of the strip, one per frame in flight */
+                 (double)W * c->tile.rows * sizeof(float) * m->channels * in_flight;
+  double mib = bytes / 1048576.0;
+  notice(opt, "tile %d/%d: rows %d..%d of %d; window rows %d..%d (halo %d north, %d south%s%s); terrain %s; "
+         "planned memory %.1f MiB", c->tile.index, c->tile.count, c->tile.row0, c->tile.row0 + c->tile.rows - 1,
+         c->ov.height, c->w0, c->w1 - 1, c->tile.row0 - c->w0, c->w1 - c->tile.row0 - c->tile.rows,
+         worst >= 0 ? ", widest for frame " : "", worst >= 0 ? c->frames[worst].utc_text : "", c->ov.reader, mib);
+  if (sc->terrain.memory_budget > 0 && mib > sc->terrain.memory_budget)
+    return db_fail(err, DAYBAKE_E_INVALID,
+                   "terrain.memory_budget: tile %d/%d needs rows %d..%d (%d rows of %d samples%s%s, %d frames in flight), "
+                   "%.1f MiB, more than the budget of %.1f MiB: raise terrain.memory_budget, use more tiles (--tile I/N "
+                   "with a larger N, or a smaller terrain.tile) or fewer --threads", c->tile.index, c->tile.count, c->w0,
+                   c->w1 - 1, rows, W, worst >= 0 ? "; the halo of frame " : "",
+                   worst >= 0 ? c->frames[worst].utc_text : "", in_flight, mib, sc->terrain.memory_budget);
+  if ((s = terrain_window_load(&c->src, &c->ov, c->w0, rows, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK)
+    return db_fail_prefix(err, s, "%s: ", c->src.path[0] ? "terrain.heightmap" : "terrain (generated)");
+  return DAYBAKE_OK;
+}
+
 static daybake_status context_init(daybake_frame_context *c, const daybake_scene *scene, const daybake_frame_options *opt,
-                                   daybake_error *err) {
+                                   int tile_index, int tile_count, int bake_threads, daybake_error *err) {
   daybake_status s = daybake_scene_validate(scene, err);
   if (s != DAYBAKE_OK) return s;
   if (opt->threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt->threads);
@@ -86,15 +130,27 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
     return db_fail(err, DAYBAKE_E_INVALID, "--frames %d:%d: the day has frames 0:%d", opt->first_frame,
                    opt->last_frame, c->nframes - 1);
 
-  if ((s = scene_load_terrain(c->sc, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK) return s;
+  if (tile_count > 1) {
+    /* A tile part reads the whole map once, streamed, for its overview; then only its window. */
+    tile_part probe = {.index = tile_index, .count = tile_count};
+    if ((s = tile_check_scene(c->sc, &probe, err)) != DAYBAKE_OK ||
+        (s = tile_overview(c->sc, &c->src, &c->ov, &c->whole, err)) != DAYBAKE_OK ||
+        (s = tile_part_init(tile_index, tile_count, c->whole.width, c->whole.height, &c->tile, err)) != DAYBAKE_OK)
+      return s;
+  } else {
+    if ((s = scene_load_terrain(c->sc, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK ||
+        (s = tile_part_init(tile_index, tile_count, c->hm.width, c->hm.height, &c->tile, err)) != DAYBAKE_OK)
+      return s;
+  }
   scene_models *m = &c->models;
-  scene_decide_models(c->sc, &c->hm, c->frames, c->nframes, m);
+  scene_decide_models(c->sc, frame_context_map(c), c->frames, c->nframes, m);
   notice(opt, "refraction %s: %s", m->refraction ? "on" : "off", m->refraction_why);
   notice(opt, "curvature %s: %s", m->curvature ? "on" : "off", m->curvature_why);
   notice(opt, "soft shadows %s: %s", m->soft ? "on" : "off", m->soft_why);
   notice(opt, "atmosphere %s: %s", m->atmosphere ? "on" : "off", m->atmosphere_why);
   notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
   if (!(c->models_json = scene_models_json(m))) return db_fail(err, DAYBAKE_E_NOMEM, "models: out of memory");
+  if (c->tile.count && (s = tile_window(c, opt, bake_threads, err)) != DAYBAKE_OK) return s;
   if ((s = make_tracer(c, opt, err)) != DAYBAKE_OK) return s;
 
   if (m->sky_svf) {
@@ -109,12 +165,22 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
 
 daybake_status daybake_frame_context_create(const daybake_scene *scene, const daybake_frame_options *opt_in,
                                             daybake_frame_context **out, daybake_error *err) {
+  return frame_context_create_part(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, out, err);
+}
+
+const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx) {
+  return ctx->tile.count ? &ctx->whole : &ctx->hm;
+}
+
+daybake_status frame_context_create_part(const daybake_scene *scene, const daybake_frame_options *opt_in,
+                                         int tile_index, int tile_count, int bake_threads,
+                                         daybake_frame_context **out, daybake_error *err) {
   *out = NULL;
   daybake_frame_options opt;
   if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
   daybake_frame_context *c = db_calloc(1, sizeof *c, err);
   if (!c) return DAYBAKE_E_NOMEM;
-  daybake_status s = context_init(c, scene, &opt, err);
+  daybake_status s = context_init(c, scene, &opt, tile_index, tile_count, bake_threads, err);
   if (s != DAYBAKE_OK) { daybake_frame_context_free(c); return s; }
   *out = c;
   return DAYBAKE_OK;

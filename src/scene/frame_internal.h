@@ -5,6 +5,7 @@
 
 #include "daybake/frame.h"
 #include "scene/bake_internal.h"
+#include "scene/tile.h"
 
 struct daybake_frame_context {
   daybake_scene *sc;            /* the scene with the values its heightmap file declares */
@@ -18,7 +19,24 @@ struct daybake_frame_context {
   daybake_tracer *tracer;
   float *svf;                   /* NULL: constant sky */
   int render_threads;           /* threads of one render call (0 = OpenMP's default) */
+  /* A tile part (tile.count > 0): hm holds the window of rows [w0, w1) of the map, the strip
+   * tile.row0 .. + tile.rows among them; `whole` has the whole map's figures (no samples). */
+  tile_part tile;
+  terrain_source src;
+  terrain_overview ov;
+  daybake_heightmap whole;
+  int w0, w1;
 };
+
+/* daybake_frame_context_create for tile part tile_index of tile_count (0 or 1: the whole map):
+ * the part's window is sized for the frames first..last of the options, with the frame buffers
+ * of `bake_threads` threads (bake_pipeline_plan) counted against terrain.memory_budget. */
+daybake_status frame_context_create_part(const daybake_scene *scene, const daybake_frame_options *opt,
+                                         int tile_index, int tile_count, int bake_threads,
+                                         daybake_frame_context **out, daybake_error *err);
+
+/* The whole map's figures: the heightmap itself, or for a tile part `whole` (no samples). */
+const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx);
 
 /* Threads each render call uses from now on (the bake gives each of the frames it traces at once
  * its share); not while frames are rendered. */

@@ -100,23 +100,24 @@ static daybake_status frame_compute(pipe_state *p, int i, float *vis, float *slo
   if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "frame %d: ", i);
   *trace_s += fs.trace_s;
   *compose_s += fs.compose_s;
-  if (in->sunh && fs.lit)
-    sun_hours_add(in->sunh, vis, slope_buf, sun_hours_frame_weight(in->frames, in->day_frames, i),
+  if (in->sunh && fs.lit) { /* a tile part sums its strip's rows only */
+    size_t strip = (size_t)in->strip_row0 * (size_t)fc->hm.width;
+    sun_hours_add(in->sunh, vis + strip, slope_buf + strip, sun_hours_frame_weight(in->frames, in->day_frames, i),
                   daybake_sun_direct_normal(f->utc, f->pos.elevation_true_deg, fc->sc->sun.site_elevation,
                                             fc->sc->light.turbidity));
+  }
 
   daybake_frame *fr = &slot->frame;
   memset(fr, 0, sizeof *fr);
-  fr->info.index = i;
-  fr->info.utc = f->utc;
-  snprintf(fr->info.utc_text, sizeof fr->info.utc_text, "%s", f->utc_text);
-  snprintf(fr->info.local_text, sizeof fr->info.local_text, "%s", f->local_text);
-  fr->info.azimuth_deg = f->pos.azimuth_deg;
-  fr->info.elevation_deg = f->pos.elevation_deg;
+  scene_frame_info(f, i, &fr->info);
   fr->width = fc->hm.width;
   fr->height = fc->hm.height;
   fr->channels = fc->models.channels;
   fr->pixels = slot->lm;
+  if (in->strip_rows > 0) { /* a tile part: the sinks get its strip of the traced window */
+    fr->height = in->strip_rows;
+    fr->pixels = slot->lm + (size_t)in->strip_row0 * (size_t)fc->hm.width * (size_t)fc->models.channels;
+  }
   return DAYBAKE_OK;
 }
 

@@ -4,6 +4,7 @@
  * highest sample, or when it leaves an open map. Soft shadows use the largest elevation angle
  * seen on the march as the horizon. Samples are independent (OpenMP, deterministic). */
 #include <math.h>
+#include <string.h>
 
 #include "trace/trace_internal.h"
 #include "trace/surface.h"
@@ -15,7 +16,10 @@
  * over it would take ~(relief / tan el) / step steps at low sun. */
 static int march_sample(const daybake_heightmap *hm, daybake_edge e, const surf_ray *r, double step_m,
                         double d_max, int soft, double tan_lo, double tan_hi, double *horizon) {
-  const double W1 = (double)(hm->width - 1), H1 = (double)(hm->height - 1);
+  const double W1 = (double)(hm->width - 1), H1 = (double)(surf_map_rows(hm) - 1);
+  /* A window of a taller map (tiled bakes): past its rows nothing can shadow (the tile's halo). */
+  const double Zlo = hm->row0 > 0 ? (double)hm->row0 : -INFINITY;
+  const double Zhi = hm->map_height > 0 && hm->row0 + hm->height < hm->map_height ? (double)(hm->row0 + hm->height - 1) : INFINITY;
   const double hmax = hm->hmax;
   const double tan_stop = soft ? tan_lo : r->tan_el;
   double best = -INFINITY;
@@ -29,6 +33,7 @@ static int march_sample(const daybake_heightmap *hm, daybake_edge e, const surf_
     /* A step that lands on the map's edge line may round a hair outside it (3 - 3*dy/dy). */
     if (X < 0 && X > -1e-9) X = 0; else if (X > W1 && X < W1 + 1e-9) X = W1;
     if (Z < 0 && Z > -1e-9) Z = 0; else if (Z > H1 && Z < H1 + 1e-9) Z = H1;
+    if (!(Z >= Zlo && Z <= Zhi)) break;
     if (!(X >= 0 && X <= W1 && Z >= 0 && Z <= H1)) {
       if (e == DAYBAKE_EDGE_OPEN) break;
       if (e == DAYBAKE_EDGE_CLAMP) {
@@ -59,7 +64,7 @@ static daybake_status march_shadow(void *state, const daybake_heightmap *hm,
                                    float *visibility, daybake_error *err) {
   (void)state;
   (void)err;
-  const long W = hm->width, H = hm->height;
+  const long W = hm->width;
   const daybake_edge e = opt->edge;
   const int soft = opt->soft;
   const double r_deg = opt->sun_radius_deg > 0 ? opt->sun_radius_deg : DAYBAKE_SUN_RADIUS_DEG;
@@ -72,8 +77,10 @@ static daybake_status march_shadow(void *state, const daybake_heightmap *hm,
   const double cells = opt->march_step_cells > 0 ? opt->march_step_cells : 1.0;
   const double step_m = cells / hypot(surf_snap_axis(sun->east) / hm->dx, surf_snap_axis(sun->south) / hm->dy);
 
+  long j0, j1;
+  trace_rows(opt, hm, visibility, &j0, &j1);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
-  for (long j = 0; j < H; j++) {
+  for (long j = j0; j < j1; j++) {
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;
       if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }
