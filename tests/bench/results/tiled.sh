@@ -7,9 +7,9 @@
 #      DEM resampled, so that the VRT is a real georeferenced mosaic GDAL reads by window) baked
 #      tile by tile under terrain.memory_budget = BUDGET MiB (default 2048), parts only (the whole
 #      frames are daybake merge's).
-# Usage: tests/bench/tiled.sh [BUILD-DIR]   (env SIZE, TILES, BIG, BIG_TILES, BUDGET, FRAMES)
+# Usage: tests/bench/results/tiled.sh [BUILD-DIR]   (env SIZE, TILES, BIG, BIG_TILES, BUDGET, FRAMES)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/../../.." && pwd)
 bin=${1:-$root/build}/daybake
 SIZE=${SIZE:-8192} TILES=${TILES:-4} BIG=${BIG:-32768} BIG_TILES=${BIG_TILES:-16} BUDGET=${BUDGET:-2048} FRAMES=${FRAMES:-3}
 t=$(mktemp -d "${TMPDIR:-/tmp}/daybake-tiled.XXXXXX")
