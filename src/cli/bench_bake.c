@@ -3,7 +3,8 @@
  * memory. --load N starts N busy threads beside it for the contended case (a machine that is also
  * building or running other jobs); --alone also bakes with no outputs and with each output alone,
  * so the whole bake can be compared with its slowest stage measured on its own in the same run. */
-#define _XOPEN_SOURCE 700 /* mkdtemp, nftw */
+#define _GNU_SOURCE 1 /* mkdtemp, nftw, sched_getaffinity */
+#include <sched.h>
 #include <ftw.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -52,8 +53,24 @@ static long peak_rss_kb(void) {
 typedef struct bench_run {
   daybake_status status;
   daybake_bake_result res;
+  double cpu_s; /* the process's user + system CPU while the bake ran (the --load threads' too) */
   char message[1024];
 } bench_run;
+
+static double process_cpu_s(void) {
+  struct rusage ru;
+  if (getrusage(RUSAGE_SELF, &ru) != 0) return 0.0;
+  return (double)ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + (double)ru.ru_stime.tv_sec +
+         ru.ru_stime.tv_usec * 1e-6;
+}
+
+/* CPUs this process may run on: what bounds a CPU-bound bake, whatever its thread count. */
+static int usable_cpus(void) {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? (int)n : 1;
+}
 
 /* one = sc with every output but kinds[keep] (none when keep < 0) switched off. */
 static void without_outputs(daybake_scene *one, const daybake_scene *sc, int keep, const char *const kinds[3]) {
@@ -69,7 +86,9 @@ static void run_bake(const daybake_scene *sc, const daybake_bake_options *base, 
   daybake_bake_options opt = *base;
   opt.out_dir = dir;
   daybake_error err = {0};
+  double cpu0 = process_cpu_s();
   r->status = daybake_bake(sc, &opt, &r->res, &err);
+  r->cpu_s = process_cpu_s() - cpu0;
   snprintf(r->message, sizeof r->message, "%s", err.message);
   remove_tree(dir);
 }
@@ -205,6 +224,15 @@ int bench_bake(int argc, char **argv) {
     printf("whole bake %.3f s = %.2fx the slowest stage (%s, %.3f s alone) + fixed cost %.3f s (load, finish);"
            " target <= 1.25x\n", full.res.stats.wall_s, slowest > 0 ? (full.res.stats.wall_s - fixed) / slowest : 0.0,
            slowest_name, slowest, fixed);
+    if (load == 0) {
+      /* No schedule finishes a CPU-bound bake faster than its CPU time spread over every core, so
+       * where that exceeds 1.25x the slowest stage the target cannot be met by overlap alone. */
+      int cpus = usable_cpus();
+      double floor_s = full.cpu_s / cpus;
+      printf("CPU bound: the whole bake used %.3f CPU-s (frames %.3f s of wall) on %d CPU(s): >= %.3f s of wall"
+             " for its frames, %.2fx the slowest stage\n", full.cpu_s, full.res.stats.pipeline_s, cpus, floor_s,
+             slowest > 0 ? floor_s / slowest : 0.0);
+    }
   }
   bench_load_stop();
 

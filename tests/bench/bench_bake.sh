@@ -15,6 +15,7 @@ for stage in "load" "trace" "slope + compose" "colour" "output images" "output v
 done
 grep -q "frames/s, peak RSS [0-9.]* MiB" "$out/quiet.txt" || { echo "no frames/s and peak memory"; exit 1; }
 grep -q "x the slowest stage" "$out/quiet.txt" || { echo "--alone gave no comparison"; exit 1; }
+grep -Eq "^CPU bound: the whole bake used [0-9.]+ CPU-s .* on [0-9]+ CPU\(s\): >= [0-9.]+ s of wall" "$out/quiet.txt" || { echo "--alone gave no CPU bound"; exit 1; }
 "$DAYBAKE_BIN" bench --bake "${sets[@]}" --threads 1 --load 2 > "$out/load.txt"
 grep -q "competing load 2 busy thread" "$out/load.txt" || { echo "--load not reported"; exit 1; }
 [ -z "$(ls -A "$out/tmp")" ] || { echo "bench left files in TMPDIR: $(ls "$out/tmp")"; exit 1; }
