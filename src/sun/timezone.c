@@ -1,17 +1,16 @@
 /* Calendar and time zones: proleptic-Gregorian date arithmetic of our own (any year), parsing of
- * dates and UTC instants, and zone offsets from the system tz database through glibc. */
-#define _DEFAULT_SOURCE 1 /* setenv, tzset, localtime_r and tm_gmtoff under -std=c11 */
+ * dates and UTC instants, and zone offsets from the system tz database's files, read by
+ * daybake's own TZif reader (tzif.c) so that no process-wide state ($TZ, tzset) is involved. */
 #include <ctype.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "core/internal.h"
 #include "sun/sun_internal.h"
+#include "sun/tzif.h"
 
 /* ---- Proleptic Gregorian calendar (H. Hinnant's days_from_civil, in 64-bit integers) ---- */
 
@@ -158,6 +157,37 @@ static int parse_fixed_offset(const char *s, int *offset_s) {
   return 0;
 }
 
+/* A named zone's file read and checked: data holds the file, z points into it. */
+typedef struct loaded_zone {
+  unsigned char *data;
+  sun_tzif z;
+} loaded_zone;
+
+static daybake_status zone_load(const char *name, loaded_zone *lz, daybake_error *err) {
+  char path[4096];
+  size_t size = 0;
+  lz->data = NULL;
+  int n = snprintf(path, sizeof path, "%s/%s", zoneinfo_dir(), name);
+  int r = n > 0 && (size_t)n < sizeof path ? sun_tzif_read_file(path, &lz->data, &size) : SUN_TZIF_READ_MISSING;
+  if (r == SUN_TZIF_READ_NOMEM)
+    return db_fail(err, DAYBAKE_E_NOMEM, "time zone '%s': no memory to read %s", name, path);
+  if (r == SUN_TZIF_READ_TOO_BIG)
+    return db_fail(err, DAYBAKE_E_FORMAT, "time zone '%s': tz database file %s is larger than %u bytes",
+                   name, path, SUN_TZIF_MAX_BYTES);
+  if (r != SUN_TZIF_READ_OK || size < 4 || memcmp(lz->data, "TZif", 4)) {
+    free(lz->data);
+    lz->data = NULL;
+    return db_fail(err, DAYBAKE_E_INVALID, "unknown time zone '%s' (no tz database file %s)", name, path);
+  }
+  const char *why = sun_tzif_parse(lz->data, size, &lz->z);
+  if (why) {
+    free(lz->data);
+    lz->data = NULL;
+    return db_fail(err, DAYBAKE_E_FORMAT, "time zone '%s': tz database file %s is damaged: %s", name, path, why);
+  }
+  return DAYBAKE_OK;
+}
+
 daybake_status daybake_timezone_parse(const char *spec, daybake_timezone *tz, daybake_error *err) {
   if (!spec || !*spec) return db_fail(err, DAYBAKE_E_INVALID, "time zone: empty");
   if (strlen(spec) >= sizeof tz->name)
@@ -186,68 +216,52 @@ daybake_status daybake_timezone_parse(const char *spec, daybake_timezone *tz, da
   if (spec[0] == '/' || strstr(spec, "//") || spec[strlen(spec) - 1] == '/' || strstr(spec, "..") ||
       !strncmp(spec, "./", 2) || strstr(spec, "/./"))
     return db_fail(err, DAYBAKE_E_INVALID, "time zone '%s' is not a tz database name", spec);
-  char path[4096];
-  snprintf(path, sizeof path, "%s/%s", zoneinfo_dir(), spec);
-  FILE *f = fopen(path, "rb");
-  char magic[4] = {0};
-  size_t got = f ? fread(magic, 1, 4, f) : 0;
-  if (f) fclose(f);
-  if (got != 4 || memcmp(magic, "TZif", 4))
-    return db_fail(err, DAYBAKE_E_INVALID, "unknown time zone '%s' (no tz database file %s)", spec, path);
+  /* The whole file is checked now, so that a damaged one fails here rather than mid-bake. */
+  loaded_zone lz;
+  daybake_status s = zone_load(spec, &lz, err);
+  if (s) return s;
+  free(lz.data);
   t.fixed = 0;
   *tz = t;
   return DAYBAKE_OK;
-}
-
-/* glibc keeps one process-wide zone selected by $TZ; this lock serialises our switching and the
- * caller's TZ is put back before it is released. */
-static pthread_mutex_t tz_lock = PTHREAD_MUTEX_INITIALIZER;
-
-/* Offsets for n instants in a named zone under one switch of $TZ. 0 when all were answered. */
-static int zone_offsets(const char *name, const double *utc, int *offsets, int n) {
-  char spec[4200];
-  snprintf(spec, sizeof spec, ":%s/%s", zoneinfo_dir(), name);
-  int bad = 0;
-  pthread_mutex_lock(&tz_lock);
-  const char *old = getenv("TZ");
-  char *saved = old ? strdup(old) : NULL;
-  setenv("TZ", spec, 1);
-  tzset();
-  for (int i = 0; i < n; i++) {
-    time_t t = (time_t)floor(utc[i]);
-    struct tm tm;
-    if (!localtime_r(&t, &tm)) { bad = 1; offsets[i] = 0; continue; }
-    offsets[i] = (int)tm.tm_gmtoff;
-  }
-  if (saved) { setenv("TZ", saved, 1); free(saved); }
-  else unsetenv("TZ");
-  tzset();
-  pthread_mutex_unlock(&tz_lock);
-  return bad;
 }
 
 /* Before 1800 the tz database has no rules (only a guessed local mean time), so such instants
  * take the zone's standard offset: the smaller of its January and July 2025 offsets. */
 #define TZ_RULES_START_UTC (-5364662400.0) /* 1800-01-01T00:00:00Z */
 
-daybake_status daybake_timezone_offset(const daybake_timezone *tz, double utc, int *offset_s,
-                                       daybake_error *err) {
-  if (!tz) return db_fail(err, DAYBAKE_E_INVALID, "time zone: NULL");
+/* The offset at utc (checked finite and within the calendar) in a loaded zone. */
+static int zone_offset(const sun_tzif *z, double utc) {
+  if (utc < TZ_RULES_START_UTC) {
+    int32_t a = sun_tzif_offset(z, INT64_C(1736899200) /* 2025-01-15 */);
+    int32_t b = sun_tzif_offset(z, INT64_C(1752537600) /* 2025-07-15 */);
+    return a < b ? a : b;
+  }
+  return sun_tzif_offset(z, (int64_t)floor(utc));
+}
+
+/* daybake_timezone_offset's checks, then the offset; lz is the loaded zone of a named one (not
+ * used otherwise). */
+static daybake_status offset_in(const daybake_timezone *tz, const loaded_zone *lz, double utc,
+                                int *offset_s, daybake_error *err) {
   if (!isfinite(utc)) return db_fail(err, DAYBAKE_E_INVALID, "time zone '%s': instant %g is not finite", tz->name, utc);
   if (tz->fixed) { *offset_s = tz->offset_s; return DAYBAKE_OK; }
   if (utc > UTC_LIMIT_S)
     return db_fail(err, DAYBAKE_E_INVALID, "time zone '%s': instant %g s is beyond the calendar", tz->name, utc);
-  int off[2];
-  if (utc < TZ_RULES_START_UTC) {
-    double probe[2] = {1736899200.0 /* 2025-01-15 */, 1752537600.0 /* 2025-07-15 */};
-    if (zone_offsets(tz->name, probe, off, 2))
-      return db_fail(err, DAYBAKE_E_INVALID, "time zone '%s': the C library cannot convert 2025", tz->name);
-    *offset_s = off[0] < off[1] ? off[0] : off[1];
-    return DAYBAKE_OK;
-  }
-  if (zone_offsets(tz->name, &utc, off, 1))
-    return db_fail(err, DAYBAKE_E_INVALID, "time zone '%s': the C library cannot convert instant %.0f", tz->name, utc);
-  *offset_s = off[0];
+  *offset_s = zone_offset(&lz->z, utc);
+  return DAYBAKE_OK;
+}
+
+daybake_status daybake_timezone_offset(const daybake_timezone *tz, double utc, int *offset_s,
+                                       daybake_error *err) {
+  if (!tz) return db_fail(err, DAYBAKE_E_INVALID, "time zone: NULL");
+  /* Answered without the zone's file: fixed offsets and refused instants. */
+  if (tz->fixed || !isfinite(utc) || utc > UTC_LIMIT_S) return offset_in(tz, NULL, utc, offset_s, err);
+  loaded_zone lz;
+  daybake_status s = zone_load(tz->name, &lz, err);
+  if (s) return s;
+  *offset_s = zone_offset(&lz.z, utc);
+  free(lz.data);
   return DAYBAKE_OK;
 }
 
@@ -259,15 +273,24 @@ daybake_status daybake_local_to_utc(const daybake_timezone *tz, daybake_date dat
   if (s) return s;
   if (!(seconds_of_day >= 0.0 && seconds_of_day <= 86400.0))
     return db_fail(err, DAYBAKE_E_INVALID, "local time %g s on %s is outside 00:00 .. 24:00", seconds_of_day, text);
+  if (!tz) return db_fail(err, DAYBAKE_E_INVALID, "time zone: NULL");
+  /* One read of the zone's file serves the four offsets below. */
+  loaded_zone lz = {0};
+  if (!tz->fixed && (s = zone_load(tz->name, &lz, err))) return s;
   double local = (double)sun_days_from_civil(date.year, date.month, date.day) * 86400.0 + seconds_of_day;
   /* Offsets a day before and after bracket at most one transition (zones change at most a
    * few times a year). u = local - o is a solution when the offset at u is o. */
   int oa, ob, ca, cb;
-  if ((s = daybake_timezone_offset(tz, local - 86400.0, &oa, err))) return s;
-  if ((s = daybake_timezone_offset(tz, local + 86400.0, &ob, err))) return s;
+  if ((s = offset_in(tz, &lz, local - 86400.0, &oa, err)) || (s = offset_in(tz, &lz, local + 86400.0, &ob, err))) {
+    free(lz.data);
+    return s;
+  }
   double ua = local - oa, ub = local - ob;
-  if ((s = daybake_timezone_offset(tz, ua, &ca, err))) return s;
-  if ((s = daybake_timezone_offset(tz, ub, &cb, err))) return s;
+  if ((s = offset_in(tz, &lz, ua, &ca, err)) || (s = offset_in(tz, &lz, ub, &cb, err))) {
+    free(lz.data);
+    return s;
+  }
+  free(lz.data);
   int va = ca == oa, vb = cb == ob;
   if (va && vb) *utc = ua < ub ? ua : ub; /* ambiguous (repeated hour): the first occurrence */
   else if (va) *utc = ua;
