@@ -11,8 +11,7 @@
  *   layout within a major version; a field is added only with a new major version. Fill options
  *   with their *_default function first, so that a rebuild against a new major version keeps
  *   today's behaviour.
- * - The library never prints, never exits and changes no process-wide state (one exception, $TZ,
- *   below); every fallible call
+ * - The library never prints, never exits and changes no process-wide state; every fallible call
  *   returns a daybake_status and fills an optional daybake_error. Same inputs give the same bytes
  *   whatever the thread counts.
  * - Threads: calls on different objects may run on different threads at once; one tracer may
@@ -25,11 +24,10 @@
  *   when the host asks), OIIO/OCIO/GDAL global attributes (GDAL's error handler is pushed per
  *   thread around each group of GDAL calls and popped again; GDALAllRegister registers drivers).
  *   The SIMD level is a tracer option (daybake_trace_options.max_isa), not a global.
- * - One exception: a named time zone's offsets come from glibc, whose only way to another zone is
- *   $TZ; daybake_timezone_offset (and the bakes that use a named zone) set $TZ under a lock of
- *   their own and put the caller's value back before returning. A host thread reading the
- *   environment or calling localtime at that moment races with it (glibc's setenv is not
- *   thread-safe). A fixed offset ("+02:00", "UTC") never touches $TZ.
+ * - Time zones: a named zone is read from its tz database file ($TZDIR, default
+ *   /usr/share/zoneinfo) by the library's own TZif reader; $TZ is never set and tzset/localtime
+ *   are never called, so a host thread using the environment or localtime at the same time is
+ *   safe.
  * - Read, never written: $OCIO (the colour config), $DAYBAKE_DATA_DIR (the shipped data), $TZDIR.
  * - A bake is cancelled through daybake_bake_options' cancel flag; no signal handler is installed.
  *   `err` is optional everywhere (error.h). */

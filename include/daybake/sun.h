@@ -54,7 +54,8 @@ typedef struct daybake_timezone {
 } daybake_timezone;
 
 /* Accepts an IANA zone name present in the system tz database, "UTC"/"Z", or a fixed offset
- * "+HH:MM" / "-HH:MM" / "+HH". Unknown names are an error naming the value. */
+ * "+HH:MM" / "-HH:MM" / "+HH". Unknown names are an error naming the value; a zone whose file
+ * is damaged is DAYBAKE_E_FORMAT naming the file. */
 daybake_status daybake_timezone_parse(const char *spec, daybake_timezone *tz, daybake_error *err);
 
 /* Seconds east of UTC in force at a UTC instant (daylight saving applied). */

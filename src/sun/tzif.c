@@ -287,7 +287,7 @@ int32_t sun_tzif_offset(const sun_tzif *z, int64_t t) {
 int sun_tzif_read_file(const char *path, unsigned char **data, size_t *size) {
   *data = NULL;
   *size = 0;
-  int fd = open(path, O_RDONLY | O_CLOEXEC);
+  int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK); /* a FIFO must not block us */
   if (fd < 0) return SUN_TZIF_READ_MISSING;
   struct stat st;
   if (fstat(fd, &st) || !S_ISREG(st.st_mode)) { close(fd); return SUN_TZIF_READ_MISSING; }

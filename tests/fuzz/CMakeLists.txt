@@ -5,6 +5,7 @@ set(_fuzz_targets
   json daybake_manifest
   scene daybake_scene
   timezone daybake_sun
+  tzif daybake_sun
   heightmap daybake_terrain)
 list(LENGTH _fuzz_targets _n)
 math(EXPR _last "${_n} - 1")
@@ -20,4 +21,4 @@ foreach(_i RANGE 0 ${_last} 2)
   add_test(NAME fuzz/${_name}_corpus COMMAND fuzz_${_name} -runs=0 "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${_name}")
   set_tests_properties(fuzz/${_name}_corpus PROPERTIES LABELS "fuzz" TIMEOUT 300)
 endforeach()
-add_custom_target(fuzz DEPENDS fuzz_json fuzz_scene fuzz_timezone fuzz_heightmap)
+add_custom_target(fuzz DEPENDS fuzz_json fuzz_scene fuzz_timezone fuzz_tzif fuzz_heightmap)

@@ -9,7 +9,7 @@ build=${1:?usage: run.sh BUILD_DIR [SECONDS] [TARGET...]}
 secs=${2:-60}
 shift $(( $# >= 2 ? 2 : 1 ))
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(json scene timezone heightmap)
+[ ${#targets[@]} -gt 0 ] || targets=(json scene timezone tzif heightmap)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0

@@ -1,5 +1,5 @@
 /* Calendar and time zones: proleptic-Gregorian dates, parsing, tz database offsets, DST gaps and
- * repeated hours, fixed offsets, far years, and that the caller's $TZ is left as it was. */
+ * repeated hours, fixed offsets, far years, and that the environment ($TZ) is left alone. */
 #define _DEFAULT_SOURCE 1 /* setenv, unsetenv, localtime_r under -std=c11 */
 #include <stdlib.h>
 #include <string.h>
@@ -169,7 +169,7 @@ static void zones(void) {
   CHECK(!strcmp(buf, "-2000-03-01T00:00:00+05:30"));
 }
 
-/* The caller's TZ survives our zone switching, set or unset. */
+/* The caller's TZ and glibc's zone selected by it survive named-zone calls, set or unset. */
 static void caller_tz_kept(void) {
   daybake_error err;
   daybake_timezone tz;
@@ -190,6 +190,32 @@ static void caller_tz_kept(void) {
   CHECK(getenv("TZ") == NULL);
 }
 
+extern char **environ;
+
+/* Named zones are read from their files: the environment is not touched at all, not even set
+ * and put back (the same pointer, the same text, the same environ array). */
+static void environment_untouched(void) {
+  daybake_error err;
+  daybake_timezone tz;
+  int off;
+  double u;
+  char buf[48];
+  setenv("TZ", "SomeMarker", 1);
+  const char *before = getenv("TZ");
+  char **env = environ;
+  CHECK_OK(daybake_timezone_parse("America/New_York", &tz, &err), &err);
+  CHECK_OK(daybake_timezone_offset(&tz, 1751371200.0, &off, &err), &err);
+  CHECK(off == -4 * 3600);
+  CHECK_OK(daybake_timezone_offset(&tz, -6e9, &off, &err), &err); /* before 1800 */
+  CHECK(off == -5 * 3600);
+  CHECK_OK(daybake_local_to_utc(&tz, (daybake_date){2026, 3, 8}, 2.5 * 3600, &u, &err), &err);
+  CHECK_OK(daybake_format_local(&tz, u, buf, sizeof buf, &err), &err);
+  CHECK(!strcmp(buf, "2026-03-08T03:30:00-04:00"));
+  CHECK(getenv("TZ") == before && !strcmp(before, "SomeMarker"));
+  CHECK(environ == env);
+  unsetenv("TZ");
+}
+
 /* $TZDIR decides where names are looked up. */
 static void tzdir(void) {
   daybake_error err;
@@ -206,6 +232,7 @@ int main(void) {
   parsing();
   zones();
   caller_tz_kept();
+  environment_untouched();
   tzdir();
   return test_done();
 }
