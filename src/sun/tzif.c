@@ -6,7 +6,8 @@
  * way to another zone is $TZ + tzset) and no Debian package provides a reentrant TZif reader.
  * Where the RFC leaves a choice, glibc's localtime is followed so that offsets stay what they
  * were: before the first transition the first standard-time type applies, and a TZ rule's
- * changes are computed for the UTC year of the instant. */
+ * changes are computed for the UTC year of the instant (so RFC 8536 3.3.1's all-year DST form
+ * "EST5EDT,0/0,J365/25" reads as glibc reads it; no zone of the tz database uses it). */
 #define _POSIX_C_SOURCE 200809L /* open, fstat, read under -std=c11 */
 #include "sun/tzif.h"
 
@@ -237,8 +238,8 @@ const char *sun_tzif_parse(const unsigned char *data, size_t size, sun_tzif *z) 
   size_t block;
   const char *why = tz_header(data, size, 4, &c, &block);
   if (why) return why;
-  /* Version NUL is 1; anything else has the 64-bit block and footer of version 2 (later
-   * versions only extend what the data may say, RFC 8536 section 4; glibc reads them so). */
+  /* Version NUL is 1; any other byte is read as version 2+ (64-bit block and footer), as glibc
+   * and tzcode do, so that a file of a later version still reads. */
   if (data[4] == 0) return tz_check_block(data, &c, 4, z);
   const unsigned char *p = data + block;
   size_t avail = size - block;

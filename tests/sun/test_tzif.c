@@ -162,7 +162,7 @@ static void posix_strings(void) {
     "CET-1CEST,59/2,299/3",                  /* n: zero-based, February 29 counted */
     "<+0330>-3:30<+0430>,J79/24,J263/24",    /* Asia/Tehran before 2022 */
     "<+1245>-12:45<+1345>,M9.5.0/2:45,M4.1.0/3:45", /* Pacific/Chatham */
-    "XXX3EDT4,0/0,J365/25",                  /* daylight saving all year (RFC 8536 3.3.1) */
+    "XXX3EDT4,0/0,J365/25",                  /* RFC 8536 3.3.1's all-year DST, as glibc reads it */
     "AAA-1BBB-3:30:15,M2.5.6/167,M11.1.0/-167", /* the extreme hours */
     "ABC+5DEF+4:30:30,M1.1.0/0,M12.5.6/23:59:59",
     "LMT+0:25:21",
@@ -476,8 +476,15 @@ static void public_api(void) {
 }
 
 int main(void) {
+  unsetenv("TZDIR"); /* glibc and the library read the same files */
   posix_strings();
   handmade();
+  FILE *probe = fopen(ZONEINFO "/Europe/Paris", "rb");
+  if (!probe) {
+    fprintf(stderr, "no " ZONEINFO ": files of the system tz database not compared\n");
+    return test_done();
+  }
+  fclose(probe);
   damaged();
   public_api();
   system_zones();
