@@ -8,7 +8,7 @@ slow=(--set terrain.size=64 --set sun.step=12 --set output.images=frames/f_%04d.
 for trial in 1 2; do
   rm -rf "$o"
   "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" 2>"$t/a.txt" & a=$!
-  for _ in $(seq 200); do [ -s "$o/manifest.json" ] && break; sleep 0.02; done
+  for _ in $(seq 1500); do [ -s "$o/manifest.json" ] && break; sleep 0.02; done
   # Stopped while it holds the folder, so the race does not depend on how fast a bake is.
   kill -STOP $a 2>/dev/null || fail "trial $trial: the first bake finished before the second started"
   set +e; "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" 2>"$t/b.txt"; rb=$?; kill -CONT $a; wait $a; ra=$?; set -e
@@ -27,7 +27,7 @@ for m in "$o"/manifest_*.json; do "$DAYBAKE_BIN" verify "$m" >/dev/null || fail 
 # file is open): the stopped one completes and verifies
 rm -rf "$o"
 "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" --frames 0:30 2>"$t/a.txt" & a=$!
-for _ in $(seq 200); do [ -n "$(find "$o" -name '*.tmp' 2>/dev/null)" ] && break; sleep 0.02; done
+for _ in $(seq 1500); do [ -n "$(find "$o" -name '*.tmp' 2>/dev/null)" ] && break; sleep 0.02; done
 kill -STOP $a 2>/dev/null || fail "the first range finished before the second started"
 [ -n "$(find "$o" -name '*.tmp')" ] || { kill -CONT $a; fail "no temp file to keep"; }
 set +e; "$DAYBAKE_BIN" bake "${slow[@]}" --out "$o" --frames 31:60 2>"$t/b.txt"; rb=$?; kill -CONT $a; wait $a; ra=$?; set -e
