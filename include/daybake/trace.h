@@ -63,15 +63,15 @@ typedef struct daybake_trace_options {
   int max_isa;               /* sweepfast's widest vector kernel: 0 = the widest this CPU has,
                                 1 = SSE2, 2 = at most AVX2, 3 = at most AVX-512. The bytes are the
                                 same at every level; this is for timing and testing the kernels */
-  const int *rows;           /* `reference` only: trace these rows (0-based, each in [0, height))
-                                and leave every other sample of the visibility buffer as it
-                                was, for accuracy checks of maps too large to trace whole (the
-                                bench); copied by daybake_tracer_create. NULL = every row */
-  int row_count;
-  int rows_first, rows_count; /* rows_count > 0: only rows rows_first .. + rows_count - 1 of the
-                                heightmap are wanted (a tile's strip in its window); methods that
-                                trace samples on their own (reference, march) leave the other
-                                rows 0, the sweeps trace them all */
+  int rows_first, rows_count, rows_step; /* rows_count > 0: only the rows rows_first + k * rows_step
+                                (0 <= k < rows_count; rows_step 0 means 1) are wanted, each in
+                                [0, height): a tile's strip in its window (step 1), or evenly
+                                spaced rows of a map too large for `reference` to trace whole (the
+                                bench's accuracy checks). `reference` and `march` trace only those
+                                rows, each exactly as in the whole map, and leave every other row
+                                of the visibility buffer as it was (night included); the other
+                                methods sweep the whole map and write every row.
+                                rows_count 0 = every row */
 } daybake_trace_options;
 
 /* method SWEEPFAST (the default, chosen from the measured trade in the README), edge OPEN, hard

@@ -205,7 +205,7 @@ static daybake_status bench_reference(bench_ctx *c, int soft, daybake_tracer **t
   daybake_trace_options_default(&o);
   o.method = DAYBAKE_METHOD_REFERENCE;
   o.soft = soft;
-  if (c->subset) { o.rows = c->rows; o.row_count = c->nrows; }
+  if (c->subset) { o.rows_first = c->rows[0]; o.rows_count = c->nrows; o.rows_step = c->step; }
   return daybake_tracer_create(&c->hm, &o, tr, err);
 }
 

@@ -55,7 +55,7 @@ static daybake_status make_tracer(daybake_frame_context *c, const daybake_frame_
   daybake_trace_options to;
   scene_trace_options(c->sc, &c->models, &to);
   to.threads = opt->threads;
-  if (c->tile.count) { /* the halo's rows are only read */
+  if (c->tile.count) { /* the halo's rows are only read (daybake_frame_render zeroes their visibility) */
     to.rows_first = c->tile.row0 - c->w0;
     to.rows_count = c->tile.rows;
   }
@@ -261,6 +261,11 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
   /* A grey frame composes in place over its slope term: one buffer less per sample. */
   if (!slope) slope = m->channels == 1 ? buf->lightmap : (own_slope = db_alloc(n, sizeof(float), err));
   daybake_status s = slope ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
+  if (s == DAYBAKE_OK && ctx->tile.count) { /* the tracer may leave the halo's rows as they were */
+    const size_t W = (size_t)hm->width, r0 = (size_t)(ctx->tile.row0 - ctx->w0), r1 = r0 + (size_t)ctx->tile.rows;
+    memset(vis, 0, r0 * W * sizeof *vis);
+    memset(vis + r1 * W, 0, ((size_t)hm->height - r1) * W * sizeof *vis);
+  }
   if (s == DAYBAKE_OK) s = trace_tracer_shadow_threads(ctx->tracer, az, el, threads, vis, err);
   double t1 = now_s();
   st.trace_s = t1 - t0;

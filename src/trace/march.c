@@ -77,10 +77,11 @@ static daybake_status march_shadow(void *state, const daybake_heightmap *hm,
   const double cells = opt->march_step_cells > 0 ? opt->march_step_cells : 1.0;
   const double step_m = cells / hypot(surf_snap_axis(sun->east) / hm->dx, surf_snap_axis(sun->south) / hm->dy);
 
-  long j0, j1;
-  trace_rows(opt, hm, visibility, &j0, &j1);
+  long j0, step;
+  const long nrows = trace_rows(opt, hm, &j0, &step);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
-  for (long j = j0; j < j1; j++) {
+  for (long q = 0; q < nrows; q++) {
+    const long j = j0 + q * step;
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;
       if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }

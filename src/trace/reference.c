@@ -44,14 +44,13 @@ static daybake_status reference_shadow(void *state, const daybake_heightmap *hm,
   const double tan_lo = tan(db_rad(el - r_deg));
   const double tan_hi = el + r_deg >= 90 ? INFINITY : tan(db_rad(el + r_deg));
 
-  /* opt->rows: the bench's subset of a large map's rows; opt->rows_first/rows_count: a tile's
-   * strip in its window. Each row is traced exactly as in a whole map. */
-  long j0, j1;
-  trace_rows(opt, hm, visibility, &j0, &j1);
-  const long nrows = opt->rows ? opt->row_count : j1 - j0;
+  /* A row subset: a tile's strip in its window, or the bench's evenly spaced rows of a large map.
+   * Each row is traced exactly as in a whole map. */
+  long j0, step;
+  const long nrows = trace_rows(opt, hm, &j0, &step);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(trace_threads(opt))
   for (long q = 0; q < nrows; q++) {
-    const long j = opt->rows ? opt->rows[q] : j0 + q;
+    const long j = j0 + q * step;
     for (long i = 0; i < W; i++) {
       size_t k = (size_t)j * (size_t)W + (size_t)i;
       if (isnan(hm->h[k])) { visibility[k] = 0.0f; continue; }

@@ -34,9 +34,10 @@ daybake_status trace_slope_threads(const daybake_heightmap *hm, daybake_normal_a
 daybake_status trace_tracer_shadow_threads(daybake_tracer *t, double azimuth_deg, double elevation_deg, int threads,
                                            float *visibility, daybake_error *err);
 
-/* The rows [*j0, *j1) of hm a per-sample method traces (opt->rows_first/rows_count, else all);
- * the visibility of the others is set to 0. */
-void trace_rows(const daybake_trace_options *opt, const daybake_heightmap *hm, float *visibility, long *j0, long *j1);
+/* The rows of hm a per-sample method traces: the count returned, rows *first + q * *step for q
+ * below it (opt->rows_first/rows_count/rows_step, else every row); the others are left as they
+ * were. */
+long trace_rows(const daybake_trace_options *opt, const daybake_heightmap *hm, long *first, long *step);
 
 /* Every sample with a surface lit (1), holes 0: a zenith sun, which casts nothing. */
 void trace_visibility_all_lit(const daybake_heightmap *hm, float *visibility);

@@ -76,7 +76,6 @@ struct daybake_tracer {
   daybake_trace_options opt;
   const trace_method_ops *ops;
   void *state;
-  int *rows;              /* opt.rows' copy, or NULL */
 };
 
 daybake_status daybake_tracer_create(const daybake_heightmap *hm, const daybake_trace_options *opt,
@@ -109,28 +108,24 @@ daybake_status daybake_tracer_create(const daybake_heightmap *hm, const daybake_
   if (!(o.earth_radius_eff_m >= 0) || !isfinite(o.earth_radius_eff_m))
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: effective Earth radius %g m is negative", o.earth_radius_eff_m);
 
-  if (o.rows && o.method != DAYBAKE_METHOD_REFERENCE)
-    return db_fail(err, DAYBAKE_E_UNSUPPORTED, "tracer: a row subset is for the reference only, not %s",
-                   method_names[o.method]);
-  if (o.rows && o.row_count < 1) return db_fail(err, DAYBAKE_E_INVALID, "tracer: a row subset of %d rows", o.row_count);
-  for (int q = 0; o.rows && q < o.row_count; q++)
-    if (o.rows[q] < 0 || o.rows[q] >= hm->height)
-      return db_fail(err, DAYBAKE_E_INVALID, "tracer: row %d is outside the map's %d rows", o.rows[q], hm->height);
-  if (!o.rows) o.row_count = 0;
+  if (o.rows_count < 0 || o.rows_step < 0)
+    return db_fail(err, DAYBAKE_E_INVALID, "tracer: a row subset of %d rows, step %d", o.rows_count, o.rows_step);
+  if (o.rows_step == 0) o.rows_step = 1;
+  if (o.rows_count > 0) {
+    long long last = (long long)o.rows_first + (long long)(o.rows_count - 1) * o.rows_step;
+    if (o.rows_first < 0 || last >= hm->height)
+      return db_fail(err, DAYBAKE_E_INVALID, "tracer: rows %d..%lld (step %d) are outside the map's %d rows",
+                     o.rows_first, last, o.rows_step, hm->height);
+  }
 
   daybake_tracer *t = db_calloc(1, sizeof *t, err);
   if (!t) return DAYBAKE_E_NOMEM;
-  if (o.rows) {
-    if (!(t->rows = db_alloc((size_t)o.row_count, sizeof(int), err))) { free(t); return DAYBAKE_E_NOMEM; }
-    memcpy(t->rows, o.rows, (size_t)o.row_count * sizeof(int));
-    o.rows = t->rows;
-  }
   t->hm = hm;
   t->opt = o;
   t->ops = method_table[o.method];
   if (t->ops->create) {
     daybake_status s = t->ops->create(hm, &t->opt, &t->state, err);
-    if (s != DAYBAKE_OK) { free(t->rows); free(t); return s; }
+    if (s != DAYBAKE_OK) { free(t); return s; }
   }
   *out = t;
   return DAYBAKE_OK;
@@ -142,15 +137,11 @@ daybake_status daybake_tracer_prepare(daybake_tracer *t, const double *azimuths_
   return t->ops->prepare(t->state, t->hm, &t->opt, azimuths_deg, count, err);
 }
 
-void trace_rows(const daybake_trace_options *opt, const daybake_heightmap *hm, float *visibility, long *j0, long *j1) {
-  const long W = hm->width, H = hm->height;
-  *j0 = 0;
-  *j1 = H;
-  if (!(opt->rows_count > 0 && opt->rows_first >= 0 && opt->rows_first + opt->rows_count <= H)) return;
-  *j0 = opt->rows_first;
-  *j1 = *j0 + opt->rows_count;
-  memset(visibility, 0, (size_t)*j0 * (size_t)W * sizeof *visibility);
-  memset(visibility + (size_t)*j1 * (size_t)W, 0, (size_t)(H - *j1) * (size_t)W * sizeof *visibility);
+long trace_rows(const daybake_trace_options *opt, const daybake_heightmap *hm, long *first, long *step) {
+  if (opt->rows_count <= 0) { *first = 0; *step = 1; return hm->height; }
+  *first = opt->rows_first;
+  *step = opt->rows_step > 0 ? opt->rows_step : 1;
+  return opt->rows_count;
 }
 
 void trace_visibility_all_lit(const daybake_heightmap *hm, float *visibility) {
@@ -178,9 +169,13 @@ daybake_status trace_tracer_shadow_threads(daybake_tracer *t, double azimuth_deg
     return db_fail(err, DAYBAKE_E_INVALID, "tracer: sun elevation %g deg is outside [-90, 90]", elevation_deg);
   double night_limit = t->opt.soft ? -t->opt.sun_radius_deg : 0.0;
   if (elevation_deg <= night_limit) {
-    if (!t->rows) memset(visibility, 0, n * sizeof *visibility);
-    for (int q = 0; t->rows && q < t->opt.row_count; q++)
-      memset(visibility + (size_t)t->rows[q] * (size_t)hm->width, 0, (size_t)hm->width * sizeof *visibility);
+    /* The methods that trace only the wanted rows leave the others as they were at night too. */
+    const int subset = t->opt.method == DAYBAKE_METHOD_REFERENCE || t->opt.method == DAYBAKE_METHOD_MARCH;
+    long first, step, count = subset ? trace_rows(&t->opt, hm, &first, &step) : 0;
+    if (!subset || count == hm->height) memset(visibility, 0, n * sizeof *visibility);
+    else
+      for (long q = 0; q < count; q++)
+        memset(visibility + (size_t)(first + q * step) * (size_t)hm->width, 0, (size_t)hm->width * sizeof *visibility);
     return DAYBAKE_OK;
   }
   trace_sun sun;
@@ -193,7 +188,6 @@ daybake_status trace_tracer_shadow_threads(daybake_tracer *t, double azimuth_deg
 void daybake_tracer_destroy(daybake_tracer *t) {
   if (!t) return;
   if (t->ops->destroy) t->ops->destroy(t->state);
-  free(t->rows);
   free(t);
 }
 

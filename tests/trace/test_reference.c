@@ -251,7 +251,71 @@ static void test_block_skip_exact(void) {
   scene_free(&hm);
 }
 
+/* A row subset (rows_first + k * rows_step): reference and march trace those rows exactly as the
+ * whole map and leave every other row as it was, by day and at night; the sweeps write every row,
+ * the wanted ones as without the subset; a subset past the map is refused. */
+static void test_row_subset(void) {
+  const int w = 40, h = 37;
+  daybake_heightmap hm = scene_new(w, h, 30, 30);
+  for (int j = 0; j < h; j++)
+    for (int i = 0; i < w; i++) hm.h[(size_t)j * w + i] = (float)(400 * (1 + sin(i * 0.4) * cos(j * 0.3)));
+  scene_finish(&hm);
+  size_t n = (size_t)w * h;
+  float *full = malloc(n * 4), *sub = malloc(n * 4);
+  const daybake_method methods[] = {DAYBAKE_METHOD_REFERENCE, DAYBAKE_METHOD_MARCH, DAYBAKE_METHOD_SWEEPFAST};
+  for (int m = 0; m < 3; m++)
+    for (int night = 0; night < 2; night++) {
+      daybake_trace_options o = scene_options(methods[m], DAYBAKE_EDGE_OPEN);
+      double el = night ? -5 : 8;
+      CHECK(scene_trace(&hm, &o, 123.0, el, full) == DAYBAKE_OK);
+      o.rows_first = 3;
+      o.rows_count = 7;
+      o.rows_step = 5; /* rows 3, 8, .., 33 */
+      for (size_t k = 0; k < n; k++) sub[k] = 0.25f;
+      CHECK(scene_trace(&hm, &o, 123.0, el, sub) == DAYBAKE_OK);
+      int wanted_same = 1, others_kept = 1, others_traced = 1;
+      for (int j = 0; j < h; j++) {
+        int wanted = j >= 3 && (j - 3) % 5 == 0 && j <= 33;
+        for (int i = 0; i < w; i++) {
+          size_t k = (size_t)j * w + i;
+          if (wanted && sub[k] != full[k]) wanted_same = 0;
+          if (!wanted && sub[k] != 0.25f) others_kept = 0;
+          if (!wanted && sub[k] != full[k]) others_traced = 0;
+        }
+      }
+      CHECK(wanted_same);
+      if (methods[m] == DAYBAKE_METHOD_SWEEPFAST) CHECK(others_traced);
+      else CHECK(others_kept);
+    }
+  /* A strip (step 0 = 1) as a tile asks for it. */
+  daybake_trace_options o = scene_options(DAYBAKE_METHOD_REFERENCE, DAYBAKE_EDGE_OPEN);
+  CHECK(scene_trace(&hm, &o, 200.0, 6, full) == DAYBAKE_OK);
+  o.rows_first = 10;
+  o.rows_count = 20;
+  memset(sub, 0, n * 4);
+  CHECK(scene_trace(&hm, &o, 200.0, 6, sub) == DAYBAKE_OK);
+  CHECK(memcmp(sub + 10 * w, full + 10 * w, 20 * (size_t)w * 4) == 0);
+  int lit = 0;
+  for (size_t k = 0; k < n; k++) lit += full[k] > 0;
+  CHECK(lit > 0);
+  daybake_tracer *t = NULL;
+  daybake_error err;
+  o.rows_first = 30;
+  o.rows_count = 8; /* rows 30..37: one past the map */
+  CHECK(daybake_tracer_create(&hm, &o, &t, &err) == DAYBAKE_E_INVALID && t == NULL);
+  CHECK(strstr(err.message, "30..37") != NULL);
+  o.rows_count = 2;
+  o.rows_step = 7; /* rows 30, 37 */
+  CHECK(daybake_tracer_create(&hm, &o, &t, &err) == DAYBAKE_E_INVALID);
+  o.rows_step = -1;
+  CHECK(daybake_tracer_create(&hm, &o, &t, &err) == DAYBAKE_E_INVALID);
+  free(full);
+  free(sub);
+  scene_free(&hm);
+}
+
 int main(void) {
+  test_row_subset();
   test_block_skip_exact();
   test_quadratic();
   test_start_rule();
