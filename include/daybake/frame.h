@@ -49,6 +49,16 @@ void daybake_frame_options_default(daybake_frame_options *opt);
  * a heightmap over the size limit). *out is NULL on failure. */
 daybake_status daybake_frame_context_create(const daybake_scene *scene, const daybake_frame_options *opt,
                                             daybake_frame_context **out, daybake_error *err);
+/* As daybake_frame_context_create, on terrain already loaded instead of loading the scene's: for
+ * several contexts of one terrain that differ in other keys (`daybake bench --models` shares the
+ * first context's map, daybake_frame_context_heightmap, among its model sets). `hm` is borrowed,
+ * not copied: the context reads its samples and never frees them, so it must stay unchanged until
+ * the context is freed (the lender, if a context, freed last). It must be the terrain the scene's
+ * terrain.* keys load (the same bytes then follow); the file's georeferencing is still read for
+ * the scene's values. A whole map only (map_height 0), within opt's max_image_samples. */
+daybake_status daybake_frame_context_create_with_heightmap(const daybake_scene *scene, const daybake_heightmap *hm,
+                                                           const daybake_frame_options *opt,
+                                                           daybake_frame_context **out, daybake_error *err);
 void daybake_frame_context_free(daybake_frame_context *ctx);
 
 /* The map's size and the lightmap's channels (1 grey, 3 RGB: colour light or the atmosphere

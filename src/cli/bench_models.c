@@ -1,8 +1,8 @@
 /* daybake bench --models: how much each optional model (refraction, curvature, sun disk,
  * atmosphere, sky-view factor) changes the lightmap of a scene at sunrise, noon and sunset, so a
  * user sees when a model matters. Each set of models is a frame context of the scene with the
- * model keys set, so every frame is the one a bake with those keys renders. Runs on the Mont
- * Blanc preset unless a preset is given. */
+ * model keys set, so every frame is the one a bake with those keys renders; they share the first
+ * context's terrain, loaded once. Runs on the Mont Blanc preset unless a preset is given. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime under -std=c11 */
 #include <math.h>
 #include <stdio.h>
@@ -41,9 +41,10 @@ static void usage(FILE *f) {
         "shadow flips. Default preset: presets/montblanc.ini (the Mont Blanc DEM).\n", f);
 }
 
-/* The scene with exactly the models of `mc` switched on. */
-static daybake_status case_context(daybake_scene *sc, const model_case *mc, daybake_frame_context **ctx,
-                                   daybake_error *err) {
+/* The scene with exactly the models of `mc` switched on, on `terrain` when not NULL (the first
+ * context's map: the model keys do not change the terrain), else loading it. */
+static daybake_status case_context(daybake_scene *sc, const model_case *mc, const daybake_heightmap *terrain,
+                                   daybake_frame_context **ctx, daybake_error *err) {
   char set[5][64];
   snprintf(set[0], sizeof set[0], "sun.refraction=%s", mc->refraction ? "true" : "false");
   snprintf(set[1], sizeof set[1], "light.curvature=%s", mc->curvature ? "true" : "false");
@@ -52,7 +53,9 @@ static daybake_status case_context(daybake_scene *sc, const model_case *mc, dayb
   snprintf(set[4], sizeof set[4], "light.sky=%s", mc->svf ? "svf" : "constant");
   daybake_status s = DAYBAKE_OK;
   for (int i = 0; i < 5 && s == DAYBAKE_OK; i++) s = daybake_scene_set(sc, set[i], err);
-  return s == DAYBAKE_OK ? daybake_frame_context_create(sc, NULL, ctx, err) : s;
+  if (s != DAYBAKE_OK) return s;
+  return terrain ? daybake_frame_context_create_with_heightmap(sc, terrain, NULL, ctx, err)
+                 : daybake_frame_context_create(sc, NULL, ctx, err);
 }
 
 typedef struct lit_frame { float *lm, *vis; int channels; } lit_frame;
@@ -126,7 +129,7 @@ int bench_models(int argc, char **argv) {
   daybake_status s = DAYBAKE_OK;
   for (int c = 0; c < NCASES && s == DAYBAKE_OK; c++) {
     double t0 = seconds();
-    s = case_context(sc, &cases[c], &ctx[c], &err);
+    s = case_context(sc, &cases[c], c ? daybake_frame_context_heightmap(ctx[0]) : NULL, &ctx[c], &err);
     setup_s[c] = seconds() - t0;
   }
   daybake_sun_day day;
@@ -145,8 +148,9 @@ int bench_models(int argc, char **argv) {
   };
   const int W = daybake_frame_context_width(ctx[0]), H = daybake_frame_context_height(ctx[0]);
   const size_t n = (size_t)W * (size_t)H;
-  printf("%s: %s, %d x %d samples; set-up with the sky-view factor %.2f s, without %.2f s\n",
-         markdown ? "Model effects" : "daybake bench --models", preset, W, H, setup_s[NCASES - 1], setup_s[0]);
+  printf("%s: %s, %d x %d samples; terrain and set-up %.2f s, then set-up with the sky-view factor %.2f s, "
+         "without %.2f s\n", markdown ? "Model effects" : "daybake bench --models", preset, W, H, setup_s[0],
+         setup_s[NCASES - 1], setup_s[1]);
   if (markdown) printf("\n| model | time | mean abs lightmap difference | shadow flips (%% of samples) |\n|---|---|---|---|\n");
   else printf("%-18s %-14s %12s %14s\n", "model", "time", "mean|dL|", "shadow flips %");
   for (size_t w = 0; w < sizeof when / sizeof when[0] && !rc; w++) {
@@ -170,7 +174,7 @@ int bench_models(int argc, char **argv) {
     free(b.vis);
   }
 done:
-  for (int c = 0; c < NCASES; c++) daybake_frame_context_free(ctx[c]);
+  for (int c = NCASES - 1; c >= 0; c--) daybake_frame_context_free(ctx[c]); /* ctx[0] lends the terrain */
   daybake_scene_free(sc);
   return rc;
 }

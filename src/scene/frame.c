@@ -40,7 +40,7 @@ void daybake_frame_options_default(daybake_frame_options *opt) {
 void daybake_frame_context_free(daybake_frame_context *ctx) {
   if (!ctx) return;
   daybake_tracer_destroy(ctx->tracer);
-  daybake_heightmap_free(&ctx->hm);
+  if (!ctx->hm_borrowed) daybake_heightmap_free(&ctx->hm);
   free(ctx->frames);
   free(ctx->svf);
   free(ctx->models_json);
@@ -111,8 +111,27 @@ static daybake_status tile_window(daybake_frame_context *c, const daybake_frame_
   return DAYBAKE_OK;
 }
 
+/* Another's loaded map as the context's terrain (daybake_frame_context_create_with_heightmap). */
+static daybake_status borrow_terrain(daybake_frame_context *c, const daybake_heightmap *hm, long long max_samples,
+                                     daybake_error *err) {
+  if (!hm->h || hm->width < 1 || hm->height < 1 || !(hm->dx > 0) || !(hm->dy > 0))
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: the heightmap given is empty (%d x %d samples, cells %g x %g m)",
+                   hm->width, hm->height, hm->dx, hm->dy);
+  if (hm->map_height != 0 || hm->row0 != 0)
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: the heightmap given is a window (rows %d.. of %d), not a whole map",
+                   hm->row0, hm->map_height);
+  long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  if ((long long)hm->width * hm->height > limit)
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: the heightmap given has %d x %d samples, more than the limit of %lld",
+                   hm->width, hm->height, limit);
+  c->hm = *hm;
+  c->hm_borrowed = 1;
+  return DAYBAKE_OK;
+}
+
 static daybake_status context_init(daybake_frame_context *c, const daybake_scene *scene, const daybake_frame_options *opt,
-                                   int tile_index, int tile_count, int bake_threads, daybake_error *err) {
+                                   int tile_index, int tile_count, int bake_threads, const daybake_heightmap *shared,
+                                   daybake_error *err) {
   daybake_status s = daybake_scene_validate(scene, err);
   if (s != DAYBAKE_OK) return s;
   if (opt->threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt->threads);
@@ -138,7 +157,8 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
         (s = tile_part_init(tile_index, tile_count, c->whole.width, c->whole.height, &c->tile, err)) != DAYBAKE_OK)
       return s;
   } else {
-    if ((s = scene_load_terrain(c->sc, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK ||
+    if ((s = shared ? borrow_terrain(c, shared, opt->max_image_samples, err)
+                    : scene_load_terrain(c->sc, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK ||
         (s = tile_part_init(tile_index, tile_count, c->hm.width, c->hm.height, &c->tile, err)) != DAYBAKE_OK)
       return s;
   }
@@ -163,9 +183,33 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
   return DAYBAKE_OK;
 }
 
+static daybake_status context_create(const daybake_scene *scene, const daybake_frame_options *opt_in, int tile_index,
+                                     int tile_count, int bake_threads, const daybake_heightmap *shared,
+                                     daybake_frame_context **out, daybake_error *err) {
+  *out = NULL;
+  daybake_frame_options opt;
+  if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
+  daybake_frame_context *c = db_calloc(1, sizeof *c, err);
+  if (!c) return DAYBAKE_E_NOMEM;
+  daybake_status s = context_init(c, scene, &opt, tile_index, tile_count, bake_threads, shared, err);
+  if (s != DAYBAKE_OK) { daybake_frame_context_free(c); return s; }
+  *out = c;
+  return DAYBAKE_OK;
+}
+
 daybake_status daybake_frame_context_create(const daybake_scene *scene, const daybake_frame_options *opt_in,
                                             daybake_frame_context **out, daybake_error *err) {
-  return frame_context_create_part(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, out, err);
+  return context_create(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, NULL, out, err);
+}
+
+daybake_status daybake_frame_context_create_with_heightmap(const daybake_scene *scene, const daybake_heightmap *hm,
+                                                           const daybake_frame_options *opt_in,
+                                                           daybake_frame_context **out, daybake_error *err) {
+  if (!hm) {
+    if (out) *out = NULL;
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: no heightmap given");
+  }
+  return context_create(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, hm, out, err);
 }
 
 const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx) {
@@ -175,15 +219,7 @@ const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx) {
 daybake_status frame_context_create_part(const daybake_scene *scene, const daybake_frame_options *opt_in,
                                          int tile_index, int tile_count, int bake_threads,
                                          daybake_frame_context **out, daybake_error *err) {
-  *out = NULL;
-  daybake_frame_options opt;
-  if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
-  daybake_frame_context *c = db_calloc(1, sizeof *c, err);
-  if (!c) return DAYBAKE_E_NOMEM;
-  daybake_status s = context_init(c, scene, &opt, tile_index, tile_count, bake_threads, err);
-  if (s != DAYBAKE_OK) { daybake_frame_context_free(c); return s; }
-  *out = c;
-  return DAYBAKE_OK;
+  return context_create(scene, opt_in, tile_index, tile_count, bake_threads, NULL, out, err);
 }
 
 void frame_context_set_render_threads(daybake_frame_context *ctx, int threads) { ctx->render_threads = threads; }

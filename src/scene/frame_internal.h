@@ -11,6 +11,7 @@ struct daybake_frame_context {
   daybake_scene *sc;            /* the scene with the values its heightmap file declares */
   scene_geo geo;
   daybake_heightmap hm;
+  int hm_borrowed;              /* 1: hm's samples are the caller's (create_with_heightmap), not freed */
   daybake_sun_frame *frames;    /* the whole day */
   int nframes;
   int first, last;              /* the frames the tracer was prepared for */

@@ -218,6 +218,18 @@ static void scene_paths(const char *dir) {
   bo.first_frame = bo.last_frame = -1;
   bo.threads = -1;
   BOTH(daybake_bake(sc, &bo, NULL, E));
+  /* a frame context on a heightmap given: none, or a window of a taller map */
+  CHECK_OK(daybake_scene_default(sc, &e), &e);
+  CHECK_OK(daybake_scene_set(sc, "terrain.size=32", &e), &e);
+  daybake_frame_context *fc = NULL;
+  BOTH(daybake_frame_context_create_with_heightmap(sc, NULL, NULL, &fc, E));
+  daybake_heightmap hm;
+  daybake_terrain_options to = terrain(10);
+  if (daybake_heightmap_generate(32, 32, 1, &to, &hm, &e) == DAYBAKE_OK) {
+    hm.map_height = 64;
+    BOTH(daybake_frame_context_create_with_heightmap(sc, &hm, NULL, &fc, E));
+    daybake_heightmap_free(&hm);
+  } else CHECK(0);
   daybake_scene_free(sc);
   CHECK(access(path, F_OK) != 0); /* nothing was written */
 }

@@ -1,6 +1,7 @@
 /* The frame path (daybake/frame.h): a frame rendered through a context is the bake's frame (the
  * float EXR a bake writes holds the same values), the same whatever the thread count or the
- * buffers given, ambient only at night, and bad input is an error naming the key. */
+ * buffers given or on another context's terrain, ambient only at night, and bad input is an error
+ * naming the key. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -87,6 +88,28 @@ int main(void) {
   int flat = 1;
   for (size_t k = 0; k < n; k++) flat &= fabsf(b[k * ch] - b[0]) == 0;
   CHECK(flat && b[0] > 0 && b[0] <= ambient + 1e-6);
+
+  /* A context on another's terrain: the same samples (not a copy), the same frame, and the lender
+   * freed last; a window or an empty map is refused. */
+  daybake_frame_context *shared = NULL;
+  const daybake_heightmap *lent = daybake_frame_context_heightmap(one);
+  fo.threads = 2;
+  CHECK_OK(daybake_frame_context_create_with_heightmap(sc, lent, &fo, &shared, &err), &err);
+  if (shared) {
+    CHECK(daybake_frame_context_heightmap(shared)->h == lent->h);
+    CHECK_OK(daybake_frame_render(shared, &day[1].pos, &bb, NULL, &err), &err);
+    CHECK(memcmp(a, b, n * ch * sizeof(float)) == 0);
+    daybake_frame_context_free(shared);
+  }
+  daybake_heightmap window = *lent;
+  window.map_height = window.height + 10;
+  daybake_frame_context *refused = (daybake_frame_context *)1;
+  CHECK(daybake_frame_context_create_with_heightmap(sc, &window, &fo, &refused, &err) == DAYBAKE_E_INVALID &&
+        refused == NULL);
+  CHECK_MSG(strstr(err.message, "window") != NULL, "%s", err.message);
+  refused = (daybake_frame_context *)1;
+  CHECK(daybake_frame_context_create_with_heightmap(sc, NULL, &fo, &refused, &err) == DAYBAKE_E_INVALID &&
+        refused == NULL);
 
   /* Errors name what is wrong; nothing is returned on failure. */
   daybake_frame_buffers none = {NULL, NULL, NULL};
