@@ -40,6 +40,10 @@ typedef struct daybake_frame_options {
                                  sun path's warnings, the models chosen and why, the tracer's
                                  note: one line each, for a host to show; NULL = not told */
   void *user;
+  int slope_only;             /* 1: only the slope term is wanted (daybake shade --layer slope):
+                                 no tracer is made nor the sky-view factor computed, and
+                                 daybake_frame_render writes buf->slope alone (required; the
+                                 lightmap and visibility are not written, and may be NULL) */
 } daybake_frame_options;
 
 void daybake_frame_options_default(daybake_frame_options *opt);
@@ -102,6 +106,7 @@ typedef struct daybake_frame_buffers {
 typedef struct daybake_frame_stats {
   int lit;            /* 0: the sun was below the horizon (soft shadows: its whole disk), the
                          frame is ambient light only and visibility and slope were not written */
+  int traced;         /* 1: the tracer ran (0 at night and for a slope_only context) */
   double trace_s;     /* the tracer's time */
   double compose_s;   /* slope term and composition */
 } daybake_frame_stats;

@@ -40,10 +40,12 @@ static void shade_usage(FILE *f) {
         "  --ambient A             ambient term of the lightmap (default 0.2)\n"
         "  --layer shadow|slope|lightmap\n"
         "                          shadow: visibility (8-bit 0 = in shadow, 255 = lit);\n"
-        "                          slope: max(0, N.L); lightmap: the combined frame (default)\n"
+        "                          slope: max(0, N.L), no shadows traced; lightmap: the combined\n"
+        "                          frame (default)\n"
         "  --bits B                8 or 16 (PNG/TIFF), 16 or 32 (EXR); default shadow 8 / 16 (EXR),\n"
         "                          slope and lightmap 16 (PNG/TIFF) / 32 (EXR)\n"
         "  --threads N             worker threads\n"
+        "  --verbose               print on stderr whether the frame was traced, and the times\n"
         "  --out FILE              output image\n", f);
 }
 
@@ -61,7 +63,7 @@ static void shade_notice(void *user, const char *text) {
 typedef struct shade_args {
   const char *heightmap, *out, *layer;
   double cell, cell_y, scale, offset, az, el, ambient, nodata;
-  int size, has_nodata, hole, soft, curvature, bits, threads, band, has_offset;
+  int size, has_nodata, hole, soft, curvature, bits, threads, band, has_offset, verbose;
   unsigned long long seed;
   daybake_method method;
   daybake_edge edge;
@@ -108,6 +110,7 @@ static int shade_parse(int argc, char **argv, shade_args *a) {
     if (!strcmp(opt, "--help") || !strcmp(opt, "-h")) { shade_usage(stdout); return -1; }
     if (!strcmp(opt, "--soft")) { a->soft = 1; continue; }
     if (!strcmp(opt, "--curvature")) { a->curvature = 1; continue; }
+    if (!strcmp(opt, "--verbose")) { a->verbose = 1; continue; }
     if (opt[0] != '-' || i + 1 >= argc) {
       cli_error("shade: %s '%s' (try daybake shade --help)", opt[0] == '-' ? "missing value for" : "unexpected argument", opt);
       return 2;
@@ -181,6 +184,8 @@ static daybake_status shade_render(const shade_args *a, daybake_frame_context **
   daybake_frame_options_default(&fo);
   fo.threads = a->threads;
   fo.notice = shade_notice;
+  const int slope_only = !strcmp(a->layer, "slope");
+  fo.slope_only = slope_only; /* model only what is written: no shadows for the slope term */
   if (s == DAYBAKE_OK) s = daybake_frame_context_create(sc, &fo, ctx, err);
   daybake_scene_free(sc);
   if (s != DAYBAKE_OK) {
@@ -191,17 +196,26 @@ static daybake_status shade_render(const shade_args *a, daybake_frame_context **
     }
     return s;
   }
-  /* The slope term is kept only when it is the layer written (a grey lightmap is composed over it). */
+  /* The slope term is kept only when it is the layer written (a grey lightmap is composed over it),
+   * and then alone. */
   size_t n = (size_t)daybake_frame_context_width(*ctx) * (size_t)daybake_frame_context_height(*ctx);
   for (int k = 0; k < 3; k++)
-    if ((k != 1 || !strcmp(a->layer, "slope")) && !(layers[k] = calloc(n, sizeof(float)))) {
+    if ((slope_only ? k == 1 : k != 1) && !(layers[k] = calloc(n, sizeof(float)))) {
       snprintf(err->message, sizeof err->message, "shade: out of memory for a frame of %zu samples", n);
       return DAYBAKE_E_NOMEM;
     }
   daybake_sun_position sun = {.azimuth_deg = a->az, .elevation_deg = a->el, .zenith_deg = 90 - a->el,
                               .elevation_true_deg = a->el};
   daybake_frame_buffers buf = {layers[2], layers[0], layers[1]};
-  return daybake_frame_render(*ctx, &sun, &buf, NULL, err); /* at night visibility and slope stay 0 */
+  daybake_frame_stats st;
+  s = daybake_frame_render(*ctx, &sun, &buf, &st, err); /* at night visibility and slope stay 0 */
+  if (s == DAYBAKE_OK && a->verbose) {
+    if (!st.lit) fprintf(stderr, "daybake: shade: the sun is below the horizon: ambient light only, not traced\n");
+    else if (st.traced) fprintf(stderr, "daybake: shade: traced (%s) in %.3f s, slope term and lightmap %.3f s\n",
+                                daybake_method_name(a->method), st.trace_s, st.compose_s);
+    else fprintf(stderr, "daybake: shade: not traced (layer %s), slope term %.3f s\n", a->layer, st.compose_s);
+  }
+  return s;
 }
 
 static daybake_status shade_write(const shade_args *a, const daybake_frame_context *ctx, float *const *layers,

@@ -171,6 +171,8 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
   notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
   if (!(c->models_json = scene_models_json(m))) return db_fail(err, DAYBAKE_E_NOMEM, "models: out of memory");
   if (c->tile.count && (s = tile_window(c, opt, bake_threads, err)) != DAYBAKE_OK) return s;
+  c->slope_only = opt->slope_only != 0;
+  if (c->slope_only) return DAYBAKE_OK; /* only max(0, N.L) will be asked for: nothing else is modelled */
   if ((s = make_tracer(c, opt, err)) != DAYBAKE_OK) return s;
 
   if (m->sky_svf) {
@@ -266,7 +268,9 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
                                     const daybake_frame_buffers *buf, daybake_frame_stats *stats, daybake_error *err) {
   daybake_frame_stats st = {0};
   if (stats) *stats = st;
-  if (!ctx || !sun || !buf || !buf->lightmap) return db_fail(err, DAYBAKE_E_INVALID, "frame: no context, sun or lightmap buffer");
+  if (!ctx || !sun || !buf) return db_fail(err, DAYBAKE_E_INVALID, "frame: no context, sun or buffers");
+  if (ctx->slope_only ? !buf->slope : !buf->lightmap)
+    return db_fail(err, DAYBAKE_E_INVALID, "frame: no %s buffer", ctx->slope_only ? "slope (slope_only context)" : "lightmap");
   const daybake_scene *sc = ctx->sc;
   const scene_models *m = &ctx->models;
   const daybake_heightmap *hm = &ctx->hm;
@@ -286,6 +290,14 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
   const float *holes = hm->holes ? hm->h : NULL;
   int night = el <= (m->soft ? -DAYBAKE_SUN_RADIUS_DEG : 0.0);
   double t0 = now_s();
+  if (ctx->slope_only) { /* the slope term of the full frame below, alone */
+    daybake_status s = night ? DAYBAKE_OK
+                             : trace_slope_threads(hm, sc->terrain.normals, sc->terrain.edge, az, el, threads, buf->slope, err);
+    st.compose_s = now_s() - t0;
+    st.lit = !night;
+    if (stats && s == DAYBAKE_OK) *stats = st;
+    return s;
+  }
   if (night) {
     lightmap_compose(&light, NULL, NULL, ctx->svf, holes, n, threads, buf->lightmap);
     st.compose_s = now_s() - t0;
@@ -310,6 +322,7 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
   if (s == DAYBAKE_OK) lightmap_compose(&light, vis, slope, ctx->svf, holes, n, threads, buf->lightmap);
   st.compose_s = now_s() - t1;
   st.lit = 1;
+  st.traced = 1;
   free(own_vis);
   free(own_slope);
   if (stats && s == DAYBAKE_OK) *stats = st;

@@ -19,6 +19,7 @@ struct daybake_frame_context {
   char *models_json;
   daybake_tracer *tracer;
   float *svf;                   /* NULL: constant sky */
+  int slope_only;               /* daybake_frame_options.slope_only: no tracer, no sky view */
   int render_threads;           /* threads of one render call (0 = OpenMP's default) */
   /* A tile part (tile.count > 0): hm holds the window of rows [w0, w1) of the map, the strip
    * tile.row0 .. + tile.rows among them; `whole` has the whole map's figures (no samples). */

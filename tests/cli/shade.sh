@@ -13,6 +13,16 @@ info=$(oiiotool -stats "$t/shadow.png")
 echo "$info" | grep -q "uint8" || fail "shadow PNG is not 8-bit: $info"
 echo "$info" | grep -q "Stats Min: 0 " || fail "no shadowed sample: $info"
 echo "$info" | grep -q "Stats Max: 255 " || fail "no lit sample: $info"
+# The slope layer is the traced frame's slope term, without the trace: with ambient 0 and hard
+# shadows the lightmap is exactly slope x visibility.
+g=(--size 96 --seed 3 --cell-size 20 --height-scale 600 --azimuth 123.4 --elevation 12 --ambient 0 --verbose)
+"$DAYBAKE_BIN" shade "${g[@]}" --layer slope --out "$t/s0.exr" 2>"$t/s0.log" || fail "shade slope"
+"$DAYBAKE_BIN" shade "${g[@]}" --layer shadow --out "$t/v0.exr" 2>"$t/v0.log" || fail "shade shadow"
+"$DAYBAKE_BIN" shade "${g[@]}" --layer lightmap --out "$t/l0.exr" 2>"$t/l0.log" || fail "shade lightmap"
+grep -q "not traced (layer slope)" "$t/s0.log" || fail "the slope layer: $(cat "$t/s0.log")"
+grep -q "traced (sweepfast)" "$t/v0.log" && ! grep -q "not traced" "$t/v0.log" || fail "the shadow layer: $(cat "$t/v0.log")"
+oiiotool "$t/s0.exr" "$t/v0.exr" --mul "$t/l0.exr" --fail 0 --diff >"$t/diff.log" \
+  || fail "slope x visibility is not the lightmap: $(cat "$t/diff.log")"
 # A flat map at 45 deg: nothing cast, slope = sin(45) everywhere, lightmap = 0.2 + 0.8 sin 45.
 oiiotool --pattern constant:color=0.5 32x24 1 -d uint16 -o "$t/flat.png"
 "$DAYBAKE_BIN" shade --heightmap "$t/flat.png" --cell-size 10 --azimuth 200 --elevation 45 --layer shadow --out "$t/fs.png"

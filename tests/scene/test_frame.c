@@ -111,6 +111,27 @@ int main(void) {
   CHECK(daybake_frame_context_create_with_heightmap(sc, NULL, &fo, &refused, &err) == DAYBAKE_E_INVALID &&
         refused == NULL);
 
+  /* A slope_only context: no tracer (traced 0), and buf->slope is the full frame's slope term. */
+  daybake_frame_context *so = NULL;
+  daybake_frame_options_default(&fo);
+  fo.slope_only = 1;
+  CHECK_OK(daybake_frame_context_create(sc, &fo, &so, &err), &err);
+  if (so) {
+    float *s2 = malloc(n * sizeof(float));
+    daybake_frame_buffers bs = {NULL, NULL, s2};
+    CHECK_OK(daybake_frame_render(one, &day[1].pos, &bb, &st, &err), &err);
+    CHECK(st.lit == 1 && st.traced == 1);
+    CHECK_OK(daybake_frame_render(so, &day[1].pos, &bs, &st, &err), &err);
+    CHECK(st.lit == 1 && st.traced == 0);
+    CHECK(memcmp(s2, slope, n * sizeof(float)) == 0);
+    bs.slope = NULL;
+    CHECK(daybake_frame_render(so, &day[1].pos, &bs, NULL, &err) == DAYBAKE_E_INVALID);
+    daybake_frame_context_free(so);
+    free(s2);
+  }
+  fo.slope_only = 0;
+  fo.threads = 3;
+
   /* Errors name what is wrong; nothing is returned on failure. */
   daybake_frame_buffers none = {NULL, NULL, NULL};
   CHECK(daybake_frame_render(one, &day[1].pos, &none, NULL, &err) == DAYBAKE_E_INVALID);
