@@ -60,8 +60,9 @@ typedef struct daybake_terrain_options {
                             0 (default) = not periodic; its bytes are those of earlier versions */
   int band;              /* files: the band (channel) to read, 1-based; 0 means 1. Bands other
                             than 1 are read through GDAL */
-  long long max_samples; /* files: width x height allowed, checked from the header before any
-                            allocation; 0 (default) = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT */
+  long long max_samples; /* width x height allowed: for files checked from the header, for
+                            generated terrain from the size asked, before any allocation;
+                            0 (default) = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT */
 } daybake_terrain_options;
 
 /* Fills defaults: cell_size 30, cell_size_y 0, height_scale 1, height_offset 0, no nodata, FILL,
@@ -123,7 +124,8 @@ daybake_status daybake_heightmap_from_values(const double *stored, int width, in
  * [0, 1] before height_scale/height_offset are applied, so height_scale is the relief in metres.
  * The stored values span [0, 1] exactly (a 1 x 1 map is 0); features scale with the longer side,
  * so a seed gives the same landscape at every resolution. cell_size 0 means 30 m. Memory: the
- * 4 bytes per sample of the result and one row buffer per thread.
+ * 4 bytes per sample of the result and one row buffer per thread; width x height above
+ * opt->max_samples (0: DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT) is refused (DAYBAKE_E_INVALID).
  * opt->periodic = 1: every noise octave (and the domain warp) is lattice noise whose lattice
  * wraps, with a whole number of lattice periods across each side, so the map tiles seamlessly;
  * per axis, so a non-square map is stretched by at most half a lattice cell per side at the

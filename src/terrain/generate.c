@@ -344,6 +344,12 @@ daybake_status daybake_heightmap_generate(int width, int height, uint64_t seed,
   if (st != DAYBAKE_OK) return db_fail_prefix(err, st, "generated terrain: ");
   st = terrain_check_size(width, height, "generated terrain", err);
   if (st != DAYBAKE_OK) return st;
+  /* the loaders' image size limit, so a size typed by mistake is refused, not 16 GiB allocated */
+  const long long limit = opt && opt->max_samples > 0 ? opt->max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  if ((long long)width * (long long)height > limit)
+    return db_fail(err, DAYBAKE_E_INVALID,
+                   "terrain: generated terrain of %d x %d samples is more than the image size limit of %lld "
+                   "(raise it with --max-image-samples)", width, height, limit);
   const int periodic = opt ? opt->periodic : 0;
   if (periodic != 0 && periodic != 1)
     return db_fail(err, DAYBAKE_E_INVALID, "generated terrain: periodic %d must be 0 or 1", periodic);

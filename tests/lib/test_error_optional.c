@@ -49,6 +49,10 @@ static void terrain_paths(const char *dir) {
   BOTH(daybake_heightmap_load("", &good, &hm, E));
   BOTH(daybake_heightmap_generate(0, 16, 1, &good, &hm, E));
   BOTH(daybake_heightmap_generate(16, 16, 1, &bad, &hm, E));
+  BOTH(daybake_heightmap_generate(16385, 16384, 1, &good, &hm, E)); /* over the image size limit */
+  daybake_terrain_options small = good;
+  small.max_samples = 255;
+  BOTH(daybake_heightmap_generate(16, 16, 1, &small, &hm, E));
   const double v[4] = {0, 1, 2, 3};
   BOTH(daybake_heightmap_from_values(v, 2, 2, &bad, &hm, E));
   BOTH(daybake_heightmap_from_values(v, -2, 2, &good, &hm, E));

@@ -102,6 +102,19 @@ static void check_sizes_and_options(void) {
   CHECK(strstr(err.message, "0 x 8") != NULL);
   CHECK(daybake_heightmap_generate(8, 8, 1, NULL, &hm, &err) == DAYBAKE_OK);
   daybake_heightmap_free(&hm);
+  /* The image size limit: the default (16384^2) refuses 16385 x 16384 from the size alone, naming
+   * it; max_samples moves it either way; nothing is allocated or returned. */
+  hm.h = (float *)&hm;
+  CHECK(daybake_heightmap_generate(16385, 16384, 1, NULL, &hm, &err) == DAYBAKE_E_INVALID && hm.h == NULL);
+  CHECK_MSG(strstr(err.message, "16385 x 16384") && strstr(err.message, "268435456"), "%s", err.message);
+  CHECK(daybake_heightmap_generate(65536, 65536, 1, NULL, &hm, &err) == DAYBAKE_E_INVALID);
+  daybake_terrain_options_default(&o);
+  o.max_samples = 99;
+  CHECK(daybake_heightmap_generate(10, 10, 1, &o, &hm, &err) == DAYBAKE_E_INVALID);
+  CHECK_MSG(strstr(err.message, "10 x 10") && strstr(err.message, "limit of 99"), "%s", err.message);
+  o.max_samples = 100;
+  CHECK_OK(daybake_heightmap_generate(10, 10, 1, &o, &hm, &err), &err);
+  daybake_heightmap_free(&hm);
 }
 
 /* 4096^2 (16.8 M samples) generates and is sane; no timing asserted here (the lead's e2e test
