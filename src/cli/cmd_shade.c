@@ -45,6 +45,8 @@ static void shade_usage(FILE *f) {
         "  --bits B                8 or 16 (PNG/TIFF), 16 or 32 (EXR); default shadow 8 / 16 (EXR),\n"
         "                          slope and lightmap 16 (PNG/TIFF) / 32 (EXR)\n"
         "  --threads N             worker threads\n"
+        "  --max-image-samples N   largest heightmap, width x height, file or generated (default\n"
+        "                          268435456)\n"
         "  --verbose               print on stderr whether the frame was traced, and the times\n"
         "  --out FILE              output image\n", f);
 }
@@ -62,7 +64,7 @@ static void shade_notice(void *user, const char *text) {
 
 typedef struct shade_args {
   const char *heightmap, *out, *layer;
-  double cell, cell_y, scale, offset, az, el, ambient, nodata;
+  double cell, cell_y, scale, offset, az, el, ambient, nodata, max_samples;
   int size, has_nodata, hole, soft, curvature, bits, threads, band, has_offset, verbose;
   unsigned long long seed;
   daybake_method method;
@@ -92,6 +94,8 @@ static int shade_option(shade_args *a, const char *opt, const char *v) {
   else if (!strcmp(opt, "--seed")) { char *end; a->seed = strtoull(v, &end, 10); return !*v || *end; }
   else if (!strcmp(opt, "--bits")) return cli_parse_int(v, &a->bits) || (a->bits != 8 && a->bits != 16 && a->bits != 32);
   else if (!strcmp(opt, "--threads")) return cli_parse_int(v, &a->threads) || a->threads < 1;
+  else if (!strcmp(opt, "--max-image-samples"))
+    return cli_parse_double(v, &a->max_samples) || a->max_samples < 1 || a->max_samples > 1e15;
   else if (!strcmp(opt, "--method")) return daybake_method_parse(v, &a->method) != 0;
   else if (!strcmp(opt, "--edge")) return daybake_edge_parse(v, &a->edge) != 0;
   else if (!strcmp(opt, "--normals")) {
@@ -183,6 +187,7 @@ static daybake_status shade_render(const shade_args *a, daybake_frame_context **
   daybake_frame_options fo;
   daybake_frame_options_default(&fo);
   fo.threads = a->threads;
+  fo.max_image_samples = (long long)a->max_samples; /* 0: the default */
   fo.notice = shade_notice;
   const int slope_only = !strcmp(a->layer, "slope");
   fo.slope_only = slope_only; /* model only what is written: no shadows for the slope term */

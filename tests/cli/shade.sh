@@ -41,4 +41,22 @@ msg=$("$DAYBAKE_BIN" shade --heightmap "$t/none.png" --cell-size 5 --azimuth 0 -
 set -e
 [ "$rc" != 0 ] && echo "$msg" | grep -q "none.png" || fail "missing heightmap: $rc $msg"
 [ ! -e "$t/x.png" ] || fail "a failed shade left x.png"
+# --max-image-samples bounds the heightmap, a file's from its header and generated terrain's from
+# --size, as bake's does.
+set +e
+msg=$("$DAYBAKE_BIN" shade --heightmap "$t/flat.png" --cell-size 10 --azimuth 200 --elevation 45 --max-image-samples 767 \
+  --out "$t/x.png" 2>&1); rc=$?
+set -e
+[ "$rc" = 2 ] && echo "$msg" | grep -q "flat.png.*32 x 24.*767" && [ ! -e "$t/x.png" ] || fail "file over the limit: $rc $msg"
+"$DAYBAKE_BIN" shade --heightmap "$t/flat.png" --cell-size 10 --azimuth 200 --elevation 45 --max-image-samples 768 \
+  --out "$t/x.png" || fail "a file at the limit"
+set +e
+msg=$("$DAYBAKE_BIN" shade --size 64 --azimuth 0 --elevation 10 --max-image-samples 4095 --out "$t/y.png" 2>&1); rc=$?
+set -e
+[ "$rc" = 2 ] && echo "$msg" | grep -q "64 x 64.*4095.*max-image-samples" && [ ! -e "$t/y.png" ] || fail "generated over the limit: $rc $msg"
+"$DAYBAKE_BIN" shade --size 64 --azimuth 0 --elevation 10 --max-image-samples 4096 --out "$t/y.png" || fail "generated at the limit"
+set +e
+msg=$("$DAYBAKE_BIN" shade --size 8 --azimuth 0 --elevation 10 --max-image-samples 0 --out "$t/z.png" 2>&1); rc=$?
+set -e
+[ "$rc" = 2 ] && echo "$msg" | grep -q "max-image-samples" || fail "--max-image-samples 0: $rc $msg"
 echo ok
