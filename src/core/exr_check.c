@@ -47,7 +47,7 @@ static void src_error(exr_const_context_t c, exr_result_t code, const char *msg)
     snprintf(s->msg, sizeof s->msg, "%s", msg ? msg : "unknown error");
 }
 
-static daybake_status check_part(exr_context_t ctx, int p, const char *path, long long limit,
+static daybake_status check_part(exr_context_t ctx, int p, const char *path, long long limit, int max_channels,
                                  daybake_error *err) {
   exr_attr_box2i_t dw;
   const exr_attr_chlist_t *ch = NULL;
@@ -69,6 +69,10 @@ static daybake_status check_part(exr_context_t ctx, int p, const char *path, lon
     if (exr_get_scanlines_per_chunk(ctx, p, &lines) != EXR_ERR_SUCCESS || lines < 1) lines = 1;
     chunk_h = lines;
   }
+  if (max_channels > 0 && ch->num_channels > max_channels)
+    return db_fail(err, DAYBAKE_E_INVALID,
+                   "'%s': OpenEXR part %d declares %d channels, more than the %d a frame has at most (it would be "
+                   "decoded whole, every channel)", path, p, ch->num_channels, max_channels);
   double image = w * h, chunk = chunk_w * chunk_h * nch;
   if (image > (double)limit)
     return db_fail(err, DAYBAKE_E_INVALID,
@@ -121,7 +125,8 @@ static daybake_status walk_attributes(int fd, int64_t size, const char *path, da
   }
 }
 
-daybake_status db_exr_check_header(const char *path, int fd, long long max_samples, daybake_error *err) {
+daybake_status db_exr_check_header(const char *path, int fd, long long max_samples, int max_channels,
+                                   daybake_error *err) {
   unsigned char magic[4];
   struct stat st;
   if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || pread(fd, magic, 4, 0) != 4 ||
@@ -147,7 +152,7 @@ daybake_status db_exr_check_header(const char *path, int fd, long long max_sampl
   daybake_status s = DAYBAKE_OK;
   if (exr_get_count(ctx, &parts) != EXR_ERR_SUCCESS || parts < 1)
     s = db_fail(err, DAYBAKE_E_FORMAT, "'%s': OpenEXR file without parts", path);
-  for (int p = 0; s == DAYBAKE_OK && p < parts; p++) s = check_part(ctx, p, path, limit, err);
+  for (int p = 0; s == DAYBAKE_OK && p < parts; p++) s = check_part(ctx, p, path, limit, max_channels, err);
   exr_finish(&ctx);
   return s;
 }

@@ -56,11 +56,15 @@ daybake_status db_png_check(const char *path, long long max_samples, daybake_err
 /* OpenEXR opens a file by allocating whole chunks (lines per chunk x width x channels) several
  * times over; a chunk may hold at most this fraction of the image size limit. */
 #define DB_EXR_CHUNK_FRACTION 16
+/* The most channels a frame daybake writes has (1 grey, 3 RGB; 4 for RGBA): a frame file is
+ * decoded whole, every channel, so its declared channel count is bounded too. */
+#define DB_FRAME_MAX_CHANNELS 4
 /* DAYBAKE_E_INVALID naming the part when an EXR file (read through fd) declares more than
- * max_samples (0 = the default) width x height samples in a part, or chunks of more than
- * max_samples / DB_EXR_CHUNK_FRACTION samples; DAYBAKE_OK for any other file
- * (src/core/exr_check.c). */
-daybake_status db_exr_check_header(const char *path, int fd, long long max_samples, daybake_error *err);
+ * max_samples (0 = the default) width x height samples in a part, chunks of more than
+ * max_samples / DB_EXR_CHUNK_FRACTION samples, or (max_channels > 0) more than max_channels
+ * channels in a part; DAYBAKE_OK for any other file (src/core/exr_check.c). */
+daybake_status db_exr_check_header(const char *path, int fd, long long max_samples, int max_channels,
+                                   daybake_error *err);
 
 /* A temp file beside final_path, "FINAL.xxxxxxxx.tmp" with a random part, created with
  * O_CREAT|O_EXCL|O_NOFOLLOW (mode 0666 less the umask): nothing planted under that name, a

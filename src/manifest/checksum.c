@@ -78,7 +78,7 @@ daybake_status db_checksum_image_file(const char *path, int nofollow, long long 
   daybake_status s = db_open_regular(path, nofollow, 0, &fd, NULL, err);
   if (s != DAYBAKE_OK) return s;
   if ((s = db_png_check(path, max_samples, err)) != DAYBAKE_OK) { close(fd); return s; }
-  if ((s = db_exr_check_header(path, fd, max_samples, err)) != DAYBAKE_OK) { close(fd); return s; }
+  if ((s = db_exr_check_header(path, fd, max_samples, DB_FRAME_MAX_CHANNELS, err)) != DAYBAKE_OK) { close(fd); return s; }
   file_hash fh;
   fh.st = XXH3_createState();
   if (!fh.st) { close(fd); return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot allocate the hash state", path); }

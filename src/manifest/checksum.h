@@ -11,7 +11,8 @@
 void db_checksum_pixels(const void *data, size_t count, size_t elem_size, char hex[33]);
 
 /* daybake_checksum_image_file with verify's rules: nofollow refuses a symlink, max_samples bounds
- * each subimage (0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT). */
+ * each subimage (0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT), and an EXR part may have at most
+ * DB_FRAME_MAX_CHANNELS channels. */
 daybake_status db_checksum_image_file(const char *path, int nofollow, long long max_samples, char hex[33],
                                       daybake_error *err);
 

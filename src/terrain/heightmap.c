@@ -219,7 +219,7 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   long long max_samples = opt ? opt->max_samples : 0;
   int fd = -1;
   if (db_open_regular(path, 0, 0, &fd, NULL, err) == DAYBAKE_OK) {
-    st = db_exr_check_header(path, fd, max_samples, err);
+    st = db_exr_check_header(path, fd, max_samples, 0, err); /* one channel is read: the chunk limit bounds the rest */
     close(fd);
     if (st != DAYBAKE_OK) return db_fail_prefix(err, st, "terrain: heightmap ");
   } /* else the reader below reports why the file cannot be opened */

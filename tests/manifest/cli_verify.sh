@@ -46,6 +46,17 @@ check "corrupt + missing exits 1 (got $rc)" '[ $rc -eq 1 ]'
 check "corrupt frame named" 'grep -q "^[0-9]* $F2_REL: missing or unreadable" "$T/out"'
 check "missing frame named" 'grep -q "^[0-9]* $F0_REL: missing or unreadable" "$T/out"'
 
+# a frame of 5 channels: refused from the EXR header (it would be decoded whole); 4 are decoded
+cp "$T/saved.exr" "$F1"
+oiiotool --pattern constant:color=0.5,0.5,0.5,0.5,0.5 48x48 5 -d half -o "$F1" >/dev/null 2>&1
+"$BIN" verify "$M" >"$T/out" 2>&1; rc=$?
+check "5-channel frame exits 1 (got $rc)" '[ $rc -eq 1 ]'
+check "5-channel frame refused naming its channels" 'grep -q "^[0-9]* $F1_REL: missing or unreadable.*declares 5 channels, more than the 4" "$T/out"'
+oiiotool --pattern constant:color=0.5,0.5,0.5,0.5 48x48 4 -d half -o "$F1" >/dev/null 2>&1
+"$BIN" verify "$M" >"$T/out" 2>&1; rc=$?
+check "4-channel frame decoded, its checksum differs (got $rc)" '[ $rc -eq 1 ] && grep -q "^[0-9]* $F1_REL: checksum differs$" "$T/out"'
+cp "$T/saved.exr" "$F1"
+
 printf '{"frames": [ {"index": 1,, } ]}' >"$T/bad.json"
 "$BIN" verify "$T/bad.json" >"$T/out" 2>&1; rc=$?
 check "malformed manifest exits 2 (got $rc)" '[ $rc -eq 2 ]'
