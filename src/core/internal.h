@@ -52,6 +52,16 @@ int db_parse_decimal(const char *s, double *out);
  * DAYBAKE_E_INVALID when it declares more than max_samples (0 = the default) width x height
  * samples; DAYBAKE_OK for any other file (src/core/png_check.c). */
 daybake_status db_png_check(const char *path, long long max_samples, daybake_error *err);
+/* A PNG's channel 0 as OpenImageIO 2.4 reads it (bit depths below 8 expanded to 8, palette to
+ * RGB; uint8, or uint16 in host order), from db_png_check's own pass: data is NULL (and DAYBAKE_OK
+ * returned) when the file is not a PNG or cannot be opened, for another reader to say why. */
+typedef struct db_png_image {
+  int width, height, channels; /* channels after expansion (only channel 0 is kept) */
+  int bytes;                   /* 1 or 2 per sample */
+  void *data;                  /* width * height samples, malloc'd; NULL: not a PNG */
+} db_png_image;
+daybake_status db_png_read_first_channel(const char *path, long long max_samples, db_png_image *out,
+                                         daybake_error *err);
 
 /* OpenEXR opens a file by allocating whole chunks (lines per chunk x width x channels) several
  * times over; a chunk may hold at most this fraction of the image size limit. */

@@ -7,7 +7,10 @@
  * handler of daybake's own: OIIO 2.4 creates its libpng reader without one, so libpng's default
  * handler prints "libpng error: ..." to stderr for a corrupt file before OIIO reports it (and a
  * truncated file reads as zeros without an error). Any libpng error is found here first and
- * returned in daybake_error; the pass costs one more decode of each PNG read. */
+ * returned in daybake_error. A heightmap read by OIIO's rules is then taken from this pass
+ * (db_png_read_first_channel) instead of decoding it again through OIIO: the same transforms as
+ * OIIO 2.4's PNG reader (png_pvt.h read_info: png_set_expand, 16-bit samples in host order, alpha
+ * kept unassociated as daybake asks for), so the same samples. */
 #define _POSIX_C_SOURCE 200809L /* fileno, fseeko under -std=c11 */
 #include <errno.h>
 #include <png.h>
@@ -34,7 +37,20 @@ static void on_png_warning(png_structp png, png_const_charp msg) {
   (void)msg;
 }
 
-static daybake_status decode_pass(FILE *f, const char *path, long long max_samples, daybake_error *err) {
+/* Channel 0 of each decoded row into out->data (when out is not NULL): bytes (1 or 2) per sample. */
+static void keep_channel0(const unsigned char *row, png_uint_32 w, int channels, int bytes, unsigned char *dst) {
+  const size_t step = (size_t)channels * (size_t)bytes;
+  if (bytes == 1)
+    for (png_uint_32 i = 0; i < w; i++) dst[i] = row[i * step];
+  else
+    for (png_uint_32 i = 0; i < w; i++) {
+      uint16_t v = (uint16_t)(row[i * step] << 8 | row[i * step + 1]); /* PNG stores big-endian */
+      memcpy(dst + 2 * (size_t)i, &v, 2);
+    }
+}
+
+static daybake_status decode_pass(FILE *f, const char *path, long long max_samples, db_png_image *out,
+                                  daybake_error *err) {
   png_msg m = {{0}};
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &m, on_png_error, on_png_warning);
   png_infop info = png ? png_create_info_struct(png) : NULL;
@@ -42,12 +58,14 @@ static daybake_status decode_pass(FILE *f, const char *path, long long max_sampl
     png_destroy_read_struct(&png, NULL, NULL);
     return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot allocate a PNG reader", path);
   }
-  unsigned char *volatile row = NULL;
-  volatile int too_large = 0;
+  unsigned char *volatile row = NULL, *volatile data = NULL;
+  volatile int too_large = 0, nomem = 0;
   volatile png_uint_32 w = 0, h = 0;
   if (setjmp(png_jmpbuf(png))) {
     free(row);
+    free(data);
     png_destroy_read_struct(&png, &info, NULL);
+    if (nomem) return db_fail(err, DAYBAKE_E_NOMEM, "%s: out of memory for %s", path, m.text);
     if (too_large)
       return db_fail(err, DAYBAKE_E_INVALID, "%s: declares %lu x %lu samples, more than the image size limit of %lld "
                      "(raise it with --max-image-samples)", path, (unsigned long)w, (unsigned long)h, max_samples);
@@ -62,19 +80,39 @@ static daybake_status decode_pass(FILE *f, const char *path, long long max_sampl
     too_large = 1;
     png_longjmp(png, 1);
   }
+  if (out) png_set_expand(png); /* 1-, 2-, 4-bit grey to 8 bits, palette to RGB, tRNS to alpha (as OIIO) */
   int passes = png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  row = malloc(png_get_rowbytes(png, info) + 1);
-  if (!row) png_error(png, "out of memory for one row");
+  const size_t rowbytes = png_get_rowbytes(png, info);
+  const int channels = png_get_channels(png, info), bytes = png_get_bit_depth(png, info) == 16 ? 2 : 1;
+  /* An interlaced image's passes each fill part of every row: all rows are kept until the last. */
+  const size_t rows_kept = out && passes > 1 ? h : 1;
+  if (rowbytes > (SIZE_MAX - 1) / rows_kept || !(row = malloc(rowbytes * rows_kept + 1)) ||
+      (out && !(data = malloc((size_t)w * (size_t)h * (size_t)bytes)))) {
+    nomem = 1;
+    snprintf(m.text, sizeof m.text, "%s", !row ? (rows_kept > 1 ? "the interlaced image" : "one row") : "the samples");
+    png_longjmp(png, 1);
+  }
   for (int pass = 0; pass < passes; pass++)
-    for (png_uint_32 y = 0; y < h; y++) png_read_row(png, row, NULL);
+    for (png_uint_32 y = 0; y < h; y++) {
+      unsigned char *r = row + (rows_kept > 1 ? (size_t)y * rowbytes : 0);
+      png_read_row(png, r, NULL);
+      if (out && pass == passes - 1) keep_channel0(r, w, channels, bytes, data + (size_t)y * w * (size_t)bytes);
+    }
   png_read_end(png, NULL);
   free(row);
   png_destroy_read_struct(&png, &info, NULL);
+  if (out) {
+    out->width = (int)w;
+    out->height = (int)h;
+    out->channels = channels;
+    out->bytes = bytes;
+    out->data = data;
+  }
   return DAYBAKE_OK;
 }
 
-daybake_status db_png_check(const char *path, long long max_samples, daybake_error *err) {
+static daybake_status png_pass(const char *path, long long max_samples, db_png_image *out, daybake_error *err) {
   if (max_samples <= 0) max_samples = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   FILE *f = fopen(path, "rb");
   if (!f) return DAYBAKE_OK; /* the image reader reports why it cannot open it */
@@ -103,7 +141,17 @@ daybake_status db_png_check(const char *path, long long max_samples, daybake_err
     pos += 12 + len;
     if (fseeko(f, (off_t)pos, SEEK_SET) != 0) break;
   }
-  if (s == DAYBAKE_OK && fseeko(f, 0, SEEK_SET) == 0) s = decode_pass(f, path, max_samples, err);
+  if (s == DAYBAKE_OK && fseeko(f, 0, SEEK_SET) == 0) s = decode_pass(f, path, max_samples, out, err);
   fclose(f);
   return s;
+}
+
+daybake_status db_png_check(const char *path, long long max_samples, daybake_error *err) {
+  return png_pass(path, max_samples, NULL, err);
+}
+
+daybake_status db_png_read_first_channel(const char *path, long long max_samples, db_png_image *out,
+                                         daybake_error *err) {
+  memset(out, 0, sizeof *out);
+  return png_pass(path, max_samples, out, err);
 }

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 #include "core/internal.h"
@@ -215,16 +216,38 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   terrain_image img;
   int band = opt && opt->band > 0 ? opt->band : 1;
   if (opt && opt->band < 0) return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d is not a band number (1, 2, ...)", opt->band);
-  if ((st = db_png_check(path, opt ? opt->max_samples : 0, err)) != DAYBAKE_OK) return st;
+  /* A PNG is checked by decoding it through libpng with daybake's handler; that pass keeps the
+   * samples, which are the heightmap unless GDAL reads the file (below). */
   long long max_samples = opt ? opt->max_samples : 0;
+  db_png_image png;
+  if ((st = db_png_read_first_channel(path, max_samples, &png, err)) != DAYBAKE_OK) return st;
   int fd = -1;
   if (db_open_regular(path, 0, 0, &fd, NULL, err) == DAYBAKE_OK) {
     st = db_exr_check_header(path, fd, max_samples, 0, err); /* one channel is read: the chunk limit bounds the rest */
     close(fd);
-    if (st != DAYBAKE_OK) return db_fail_prefix(err, st, "terrain: heightmap ");
+    if (st != DAYBAKE_OK) { free(png.data); return db_fail_prefix(err, st, "terrain: heightmap "); }
   } /* else the reader below reports why the file cannot be opened */
-  st = terrain_gdal_should_read(path, band) ? terrain_gdal_read_band(path, band, max_samples, &img, err)
-                                            : terrain_image_read_first_channel(path, max_samples, &img, err);
+  /* OIIO picks its reader by the extension: a PNG named otherwise stays OIIO's to accept or refuse */
+  const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+  if (png.data && !(dot && (!slash || dot > slash) && !strcasecmp(dot, ".png"))) {
+    free(png.data);
+    png.data = NULL;
+  }
+  if (terrain_gdal_should_read(path, band)) {
+    free(png.data);
+    st = terrain_gdal_read_band(path, band, max_samples, &img, err);
+  } else if (png.data) { /* OIIO would decode it again, the same way */
+    memset(&img, 0, sizeof img);
+    img.width = png.width;
+    img.height = png.height;
+    img.channels = png.channels;
+    img.type = png.bytes == 2 ? TERRAIN_SAMPLE_U16 : TERRAIN_SAMPLE_U8;
+    img.data = png.data;
+    snprintf(img.format, sizeof img.format, "png");
+    snprintf(img.type_name, sizeof img.type_name, "%s", png.bytes == 2 ? "uint16" : "uint8");
+  } else {
+    st = terrain_image_read_first_channel(path, max_samples, &img, err);
+  }
   if (st != DAYBAKE_OK) return st;
   char what[4200];
   snprintf(what, sizeof what, "heightmap '%s'", path);
