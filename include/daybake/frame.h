@@ -40,6 +40,10 @@ typedef struct daybake_frame_options {
                                  sun path's warnings, the models chosen and why, the tracer's
                                  note: one line each, for a host to show; NULL = not told */
   void *user;
+  int slope_only;             /* 1: only the slope term is wanted (daybake shade --layer slope):
+                                 no tracer is made nor the sky-view factor computed, and
+                                 daybake_frame_render writes buf->slope alone (required; the
+                                 lightmap and visibility are not written, and may be NULL) */
 } daybake_frame_options;
 
 void daybake_frame_options_default(daybake_frame_options *opt);
@@ -49,6 +53,16 @@ void daybake_frame_options_default(daybake_frame_options *opt);
  * a heightmap over the size limit). *out is NULL on failure. */
 daybake_status daybake_frame_context_create(const daybake_scene *scene, const daybake_frame_options *opt,
                                             daybake_frame_context **out, daybake_error *err);
+/* As daybake_frame_context_create, on terrain already loaded instead of loading the scene's: for
+ * several contexts of one terrain that differ in other keys (`daybake bench --models` shares the
+ * first context's map, daybake_frame_context_heightmap, among its model sets). `hm` is borrowed,
+ * not copied: the context reads its samples and never frees them, so it must stay unchanged until
+ * the context is freed (the lender, if a context, freed last). It must be the terrain the scene's
+ * terrain.* keys load (the same bytes then follow); the file's georeferencing is still read for
+ * the scene's values. A whole map only (map_height 0), within opt's max_image_samples. */
+daybake_status daybake_frame_context_create_with_heightmap(const daybake_scene *scene, const daybake_heightmap *hm,
+                                                           const daybake_frame_options *opt,
+                                                           daybake_frame_context **out, daybake_error *err);
 void daybake_frame_context_free(daybake_frame_context *ctx);
 
 /* The map's size and the lightmap's channels (1 grey, 3 RGB: colour light or the atmosphere
@@ -92,6 +106,7 @@ typedef struct daybake_frame_buffers {
 typedef struct daybake_frame_stats {
   int lit;            /* 0: the sun was below the horizon (soft shadows: its whole disk), the
                          frame is ambient light only and visibility and slope were not written */
+  int traced;         /* 1: the tracer ran (0 at night and for a slope_only context) */
   double trace_s;     /* the tracer's time */
   double compose_s;   /* slope term and composition */
 } daybake_frame_stats;

@@ -40,7 +40,7 @@ void daybake_frame_options_default(daybake_frame_options *opt) {
 void daybake_frame_context_free(daybake_frame_context *ctx) {
   if (!ctx) return;
   daybake_tracer_destroy(ctx->tracer);
-  daybake_heightmap_free(&ctx->hm);
+  if (!ctx->hm_borrowed) daybake_heightmap_free(&ctx->hm);
   free(ctx->frames);
   free(ctx->svf);
   free(ctx->models_json);
@@ -55,7 +55,7 @@ static daybake_status make_tracer(daybake_frame_context *c, const daybake_frame_
   daybake_trace_options to;
   scene_trace_options(c->sc, &c->models, &to);
   to.threads = opt->threads;
-  if (c->tile.count) { /* the halo's rows are only read */
+  if (c->tile.count) { /* the halo's rows are only read (daybake_frame_render zeroes their visibility) */
     to.rows_first = c->tile.row0 - c->w0;
     to.rows_count = c->tile.rows;
   }
@@ -111,8 +111,27 @@ static daybake_status tile_window(daybake_frame_context *c, const daybake_frame_
   return DAYBAKE_OK;
 }
 
+/* Another's loaded map as the context's terrain (daybake_frame_context_create_with_heightmap). */
+static daybake_status borrow_terrain(daybake_frame_context *c, const daybake_heightmap *hm, long long max_samples,
+                                     daybake_error *err) {
+  if (!hm->h || hm->width < 1 || hm->height < 1 || !(hm->dx > 0) || !(hm->dy > 0))
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: the heightmap given is empty (%d x %d samples, cells %g x %g m)",
+                   hm->width, hm->height, hm->dx, hm->dy);
+  if (hm->map_height != 0 || hm->row0 != 0)
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: the heightmap given is a window (rows %d.. of %d), not a whole map",
+                   hm->row0, hm->map_height);
+  long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  if ((long long)hm->width * hm->height > limit)
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: the heightmap given has %d x %d samples, more than the limit of %lld",
+                   hm->width, hm->height, limit);
+  c->hm = *hm;
+  c->hm_borrowed = 1;
+  return DAYBAKE_OK;
+}
+
 static daybake_status context_init(daybake_frame_context *c, const daybake_scene *scene, const daybake_frame_options *opt,
-                                   int tile_index, int tile_count, int bake_threads, daybake_error *err) {
+                                   int tile_index, int tile_count, int bake_threads, const daybake_heightmap *shared,
+                                   daybake_error *err) {
   daybake_status s = daybake_scene_validate(scene, err);
   if (s != DAYBAKE_OK) return s;
   if (opt->threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt->threads);
@@ -138,7 +157,8 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
         (s = tile_part_init(tile_index, tile_count, c->whole.width, c->whole.height, &c->tile, err)) != DAYBAKE_OK)
       return s;
   } else {
-    if ((s = scene_load_terrain(c->sc, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK ||
+    if ((s = shared ? borrow_terrain(c, shared, opt->max_image_samples, err)
+                    : scene_load_terrain(c->sc, opt->max_image_samples, &c->hm, err)) != DAYBAKE_OK ||
         (s = tile_part_init(tile_index, tile_count, c->hm.width, c->hm.height, &c->tile, err)) != DAYBAKE_OK)
       return s;
   }
@@ -151,6 +171,8 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
   notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
   if (!(c->models_json = scene_models_json(m))) return db_fail(err, DAYBAKE_E_NOMEM, "models: out of memory");
   if (c->tile.count && (s = tile_window(c, opt, bake_threads, err)) != DAYBAKE_OK) return s;
+  c->slope_only = opt->slope_only != 0;
+  if (c->slope_only) return DAYBAKE_OK; /* only max(0, N.L) will be asked for: nothing else is modelled */
   if ((s = make_tracer(c, opt, err)) != DAYBAKE_OK) return s;
 
   if (m->sky_svf) {
@@ -163,9 +185,33 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
   return DAYBAKE_OK;
 }
 
+static daybake_status context_create(const daybake_scene *scene, const daybake_frame_options *opt_in, int tile_index,
+                                     int tile_count, int bake_threads, const daybake_heightmap *shared,
+                                     daybake_frame_context **out, daybake_error *err) {
+  *out = NULL;
+  daybake_frame_options opt;
+  if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
+  daybake_frame_context *c = db_calloc(1, sizeof *c, err);
+  if (!c) return DAYBAKE_E_NOMEM;
+  daybake_status s = context_init(c, scene, &opt, tile_index, tile_count, bake_threads, shared, err);
+  if (s != DAYBAKE_OK) { daybake_frame_context_free(c); return s; }
+  *out = c;
+  return DAYBAKE_OK;
+}
+
 daybake_status daybake_frame_context_create(const daybake_scene *scene, const daybake_frame_options *opt_in,
                                             daybake_frame_context **out, daybake_error *err) {
-  return frame_context_create_part(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, out, err);
+  return context_create(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, NULL, out, err);
+}
+
+daybake_status daybake_frame_context_create_with_heightmap(const daybake_scene *scene, const daybake_heightmap *hm,
+                                                           const daybake_frame_options *opt_in,
+                                                           daybake_frame_context **out, daybake_error *err) {
+  if (!hm) {
+    if (out) *out = NULL;
+    return db_fail(err, DAYBAKE_E_INVALID, "terrain: no heightmap given");
+  }
+  return context_create(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, hm, out, err);
 }
 
 const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx) {
@@ -175,15 +221,7 @@ const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx) {
 daybake_status frame_context_create_part(const daybake_scene *scene, const daybake_frame_options *opt_in,
                                          int tile_index, int tile_count, int bake_threads,
                                          daybake_frame_context **out, daybake_error *err) {
-  *out = NULL;
-  daybake_frame_options opt;
-  if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
-  daybake_frame_context *c = db_calloc(1, sizeof *c, err);
-  if (!c) return DAYBAKE_E_NOMEM;
-  daybake_status s = context_init(c, scene, &opt, tile_index, tile_count, bake_threads, err);
-  if (s != DAYBAKE_OK) { daybake_frame_context_free(c); return s; }
-  *out = c;
-  return DAYBAKE_OK;
+  return context_create(scene, opt_in, tile_index, tile_count, bake_threads, NULL, out, err);
 }
 
 void frame_context_set_render_threads(daybake_frame_context *ctx, int threads) { ctx->render_threads = threads; }
@@ -230,7 +268,9 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
                                     const daybake_frame_buffers *buf, daybake_frame_stats *stats, daybake_error *err) {
   daybake_frame_stats st = {0};
   if (stats) *stats = st;
-  if (!ctx || !sun || !buf || !buf->lightmap) return db_fail(err, DAYBAKE_E_INVALID, "frame: no context, sun or lightmap buffer");
+  if (!ctx || !sun || !buf) return db_fail(err, DAYBAKE_E_INVALID, "frame: no context, sun or buffers");
+  if (ctx->slope_only ? !buf->slope : !buf->lightmap)
+    return db_fail(err, DAYBAKE_E_INVALID, "frame: no %s buffer", ctx->slope_only ? "slope (slope_only context)" : "lightmap");
   const daybake_scene *sc = ctx->sc;
   const scene_models *m = &ctx->models;
   const daybake_heightmap *hm = &ctx->hm;
@@ -250,6 +290,14 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
   const float *holes = hm->holes ? hm->h : NULL;
   int night = el <= (m->soft ? -DAYBAKE_SUN_RADIUS_DEG : 0.0);
   double t0 = now_s();
+  if (ctx->slope_only) { /* the slope term of the full frame below, alone */
+    daybake_status s = night ? DAYBAKE_OK
+                             : trace_slope_threads(hm, sc->terrain.normals, sc->terrain.edge, az, el, threads, buf->slope, err);
+    st.compose_s = now_s() - t0;
+    st.lit = !night;
+    if (stats && s == DAYBAKE_OK) *stats = st;
+    return s;
+  }
   if (night) {
     lightmap_compose(&light, NULL, NULL, ctx->svf, holes, n, threads, buf->lightmap);
     st.compose_s = now_s() - t0;
@@ -261,6 +309,11 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
   /* A grey frame composes in place over its slope term: one buffer less per sample. */
   if (!slope) slope = m->channels == 1 ? buf->lightmap : (own_slope = db_alloc(n, sizeof(float), err));
   daybake_status s = slope ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
+  if (s == DAYBAKE_OK && ctx->tile.count) { /* the tracer may leave the halo's rows as they were */
+    const size_t W = (size_t)hm->width, r0 = (size_t)(ctx->tile.row0 - ctx->w0), r1 = r0 + (size_t)ctx->tile.rows;
+    memset(vis, 0, r0 * W * sizeof *vis);
+    memset(vis + r1 * W, 0, ((size_t)hm->height - r1) * W * sizeof *vis);
+  }
   if (s == DAYBAKE_OK) s = trace_tracer_shadow_threads(ctx->tracer, az, el, threads, vis, err);
   double t1 = now_s();
   st.trace_s = t1 - t0;
@@ -269,6 +322,7 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
   if (s == DAYBAKE_OK) lightmap_compose(&light, vis, slope, ctx->svf, holes, n, threads, buf->lightmap);
   st.compose_s = now_s() - t1;
   st.lit = 1;
+  st.traced = 1;
   free(own_vis);
   free(own_slope);
   if (stats && s == DAYBAKE_OK) *stats = st;

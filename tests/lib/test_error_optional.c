@@ -49,6 +49,10 @@ static void terrain_paths(const char *dir) {
   BOTH(daybake_heightmap_load("", &good, &hm, E));
   BOTH(daybake_heightmap_generate(0, 16, 1, &good, &hm, E));
   BOTH(daybake_heightmap_generate(16, 16, 1, &bad, &hm, E));
+  BOTH(daybake_heightmap_generate(16385, 16384, 1, &good, &hm, E)); /* over the image size limit */
+  daybake_terrain_options small = good;
+  small.max_samples = 255;
+  BOTH(daybake_heightmap_generate(16, 16, 1, &small, &hm, E));
   const double v[4] = {0, 1, 2, 3};
   BOTH(daybake_heightmap_from_values(v, 2, 2, &bad, &hm, E));
   BOTH(daybake_heightmap_from_values(v, -2, 2, &good, &hm, E));
@@ -218,6 +222,18 @@ static void scene_paths(const char *dir) {
   bo.first_frame = bo.last_frame = -1;
   bo.threads = -1;
   BOTH(daybake_bake(sc, &bo, NULL, E));
+  /* a frame context on a heightmap given: none, or a window of a taller map */
+  CHECK_OK(daybake_scene_default(sc, &e), &e);
+  CHECK_OK(daybake_scene_set(sc, "terrain.size=32", &e), &e);
+  daybake_frame_context *fc = NULL;
+  BOTH(daybake_frame_context_create_with_heightmap(sc, NULL, NULL, &fc, E));
+  daybake_heightmap hm;
+  daybake_terrain_options to = terrain(10);
+  if (daybake_heightmap_generate(32, 32, 1, &to, &hm, &e) == DAYBAKE_OK) {
+    hm.map_height = 64;
+    BOTH(daybake_frame_context_create_with_heightmap(sc, &hm, NULL, &fc, E));
+    daybake_heightmap_free(&hm);
+  } else CHECK(0);
   daybake_scene_free(sc);
   CHECK(access(path, F_OK) != 0); /* nothing was written */
 }
