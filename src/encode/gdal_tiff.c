@@ -22,8 +22,19 @@ static GDALDataType gdal_type(db_pixel_type t) {
   return GDT_Unknown;
 }
 
-static daybake_status write_tiff(GDALDriverH drv, const char *path, const db_image *im, db_gdal_msgs *m,
-                                 daybake_error *err) {
+struct db_gdal_tiff {
+  GDALDatasetH ds;
+  GDALDataType type;
+  int width, height, channels, y;
+  size_t elem;
+  char path[1024];
+  db_gdal_msgs m;
+};
+
+/* Creates the dataset and sets everything but the pixels. */
+static daybake_status tiff_create(GDALDriverH drv, const char *path, const db_image *im, db_gdal_tiff *t,
+                                  daybake_error *err) {
+  db_gdal_msgs *m = &t->m;
   GDALDataType type = gdal_type(im->type);
   if (type == GDT_Unknown)
     return db_fail(err, DAYBAKE_E_UNSUPPORTED, "%s: TIFF output of %s pixels is not supported", path, db_pixel_type_name(im->type));
@@ -37,12 +48,18 @@ static daybake_status write_tiff(GDALDriverH drv, const char *path, const db_ima
   GDALDatasetH ds = GDALCreate(drv, path, im->width, im->height, im->channels, type, co);
   CSLDestroy(co);
   if (!ds) return db_fail(err, DAYBAKE_E_IO, "%s: cannot open for writing: %s", path, db_gdal_text(m));
+  t->ds = ds;
+  t->type = type;
+  t->width = im->width;
+  t->height = im->height;
+  t->channels = im->channels;
+  t->elem = db_pixel_type_size(im->type);
   daybake_status st = DAYBAKE_OK;
   const daybake_raster_geo *g = im->geo;
   if (g && g->has_transform) {
-    double t[6];
-    memcpy(t, g->transform, sizeof t);
-    if (GDALSetGeoTransform(ds, t) != CE_None) st = db_fail(err, DAYBAKE_E_IO, "%s: cannot set the geotransform: %s", path, db_gdal_text(m));
+    double tr[6];
+    memcpy(tr, g->transform, sizeof tr);
+    if (GDALSetGeoTransform(ds, tr) != CE_None) st = db_fail(err, DAYBAKE_E_IO, "%s: cannot set the geotransform: %s", path, db_gdal_text(m));
   }
   if (st == DAYBAKE_OK && g && g->crs_wkt && GDALSetProjection(ds, g->crs_wkt) != CE_None)
     st = db_fail(err, DAYBAKE_E_IO, "%s: cannot set the CRS: %s", path, db_gdal_text(m));
@@ -66,26 +83,76 @@ static daybake_status write_tiff(GDALDriverH drv, const char *path, const db_ima
       if (*p == ':') *p = '_';
     GDALSetMetadataItem(ds, item, text, NULL);
   }
-  if (st == DAYBAKE_OK) {
-    size_t elem = db_pixel_type_size(im->type);
-    int c = im->channels;
-    CPLErr e = GDALDatasetRasterIO(ds, GF_Write, 0, 0, im->width, im->height, (void *)im->pixels, im->width, im->height, type,
-                                   c, NULL, (int)(elem * c), (GSpacing)(elem * c * im->width), (int)elem);
-    if (e != CE_None) st = db_fail(err, DAYBAKE_E_IO, "%s: write failed: %s", path, db_gdal_text(m));
-  }
-  /* GDAL 3.6's close returns nothing: a failure while flushing shows as a posted error. */
-  m->failed = 0;
-  GDALClose(ds);
-  if (m->failed && st == DAYBAKE_OK) st = db_fail(err, DAYBAKE_E_IO, "%s: close failed: %s", path, db_gdal_text(m));
+  return st;
+}
+
+static daybake_status tiff_rows(db_gdal_tiff *t, const void *pixels, int rows, daybake_error *err) {
+  if (rows < 0 || t->y + rows > t->height)
+    return db_fail(err, DAYBAKE_E_INTERNAL, "%s: rows %d..%d of a %d-row image", t->path, t->y, t->y + rows, t->height);
+  int c = t->channels;
+  size_t elem = t->elem;
+  /* A window of whole rows, in order: GDAL compresses each TIFF strip when it is complete, so the
+   * file is the one a single whole-image write makes. */
+  CPLErr e = rows ? GDALDatasetRasterIO(t->ds, GF_Write, 0, t->y, t->width, rows, (void *)pixels, t->width, rows, t->type, c,
+                                        NULL, (int)(elem * c), (GSpacing)(elem * c * t->width), (int)elem)
+                  : CE_None;
+  if (e != CE_None) return db_fail(err, DAYBAKE_E_IO, "%s: write failed: %s", t->path, db_gdal_text(&t->m));
+  t->y += rows;
+  return DAYBAKE_OK;
+}
+
+/* GDAL 3.6's close returns nothing: a failure while flushing shows as a posted error. */
+static daybake_status tiff_close(db_gdal_tiff *t, daybake_status st, daybake_error *err) {
+  if (!t->ds) return st;
+  t->m.failed = 0;
+  GDALClose(t->ds);
+  t->ds = NULL;
+  if (t->m.failed && st == DAYBAKE_OK) st = db_fail(err, DAYBAKE_E_IO, "%s: close failed: %s", t->path, db_gdal_text(&t->m));
   return st;
 }
 
 daybake_status db_gdal_write_tiff(const char *write_path, const db_image *im, daybake_error *err) {
-  db_gdal_msgs m;
-  db_gdal_begin(&m);
+  db_gdal_tiff *t = NULL;
+  daybake_status st = db_gdal_tiff_open(write_path, im, &t, err);
+  if (st == DAYBAKE_OK) st = db_gdal_tiff_rows(t, im->pixels, im->height, err);
+  return db_gdal_tiff_close(t, st, err);
+}
+
+daybake_status db_gdal_tiff_open(const char *write_path, const db_image *im, db_gdal_tiff **out, daybake_error *err) {
+  *out = NULL;
+  db_gdal_tiff *t = db_calloc(1, sizeof *t, err);
+  if (!t) return DAYBAKE_E_NOMEM;
+  snprintf(t->path, sizeof t->path, "%s", write_path);
+  db_gdal_begin(&t->m);
   GDALDriverH drv = GDALGetDriverByName("GTiff");
-  daybake_status st = drv ? write_tiff(drv, write_path, im, &m, err)
+  daybake_status st = drv ? tiff_create(drv, write_path, im, t, err)
                           : db_fail(err, DAYBAKE_E_UNSUPPORTED, "%s: this GDAL has no GTiff driver", write_path);
   db_gdal_end();
+  if (st != DAYBAKE_OK) {
+    db_gdal_begin(&t->m);
+    tiff_close(t, st, NULL);
+    db_gdal_end();
+    free(t);
+    return st;
+  }
+  *out = t;
+  return DAYBAKE_OK;
+}
+
+daybake_status db_gdal_tiff_rows(db_gdal_tiff *t, const void *pixels, int rows, daybake_error *err) {
+  db_gdal_begin(&t->m);
+  daybake_status st = tiff_rows(t, pixels, rows, err);
+  db_gdal_end();
+  return st;
+}
+
+daybake_status db_gdal_tiff_close(db_gdal_tiff *t, daybake_status st, daybake_error *err) {
+  if (!t) return st;
+  db_gdal_begin(&t->m);
+  if (st == DAYBAKE_OK && t->y != t->height)
+    st = db_fail(err, DAYBAKE_E_INTERNAL, "%s: %d of %d rows written", t->path, t->y, t->height);
+  st = tiff_close(t, st, err);
+  db_gdal_end();
+  free(t);
   return st;
 }

@@ -11,6 +11,7 @@
 #include <strings.h>
 #include <exception>
 #include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -263,6 +264,162 @@ daybake_status db_image_write_atomic(const char *path, const db_image *images, i
     return st;
   }
   return db_temp_commit(&tmp, path, err);
+}
+
+struct db_image_stream {
+  db_tempfile tmp;
+  std::string path;
+  std::FILE *f = nullptr;
+  std::unique_ptr<OIIO::Filesystem::IOFile> proxy;
+  std::unique_ptr<OIIO::ImageOutput> out;
+  db_gdal_tiff *tiff = nullptr;
+  OIIO::TypeDesc type;
+  size_t row_bytes = 0;
+  int height = 0, y = 0;
+};
+
+namespace {
+
+// Closes what is open; the temp file stays for the caller to commit or discard. Returns false when
+// closing or flushing failed (msg says why).
+bool stream_close(db_image_stream *s, std::string &msg) {
+  bool ok = true;
+  if (s->out) {
+    if (!s->out->close()) { ok = false; msg = s->out->geterror(); }
+    s->out.reset();
+  }
+  s->proxy.reset();
+  if (s->f) {
+    bool flushed = std::fflush(s->f) == 0;
+    int e = errno;
+    bool closed = std::fclose(s->f) == 0;
+    if (ok && (!flushed || !closed)) { ok = false; msg = std::strerror(closed ? e : errno); }
+    s->f = nullptr;
+  }
+  return ok;
+}
+
+}  // namespace
+
+daybake_status db_image_stream_open(const char *path, const db_image *im, const char *compression,
+                                    db_image_stream **out, daybake_error *err) {
+  *out = nullptr;
+  db_image_stream *s = nullptr;
+  try {
+    s = new db_image_stream();
+  } catch (...) {
+    return fail(err, DAYBAKE_E_NOMEM, std::string(path) + ": out of memory");
+  }
+  s->path = path;
+  s->type = to_typedesc(im->type);
+  s->height = im->height;
+  s->row_bytes = (size_t)im->width * (size_t)im->channels * db_pixel_type_size(im->type);
+  daybake_status st = db_temp_open(path, &s->tmp, err);
+  if (st != DAYBAKE_OK) { delete s; return st; }
+  const char *dot = std::strrchr(path, '.');
+  if (dot && (!strcasecmp(dot, ".tif") || !strcasecmp(dot, ".tiff"))) {
+    char fd_path[64]; // as db_image_write_atomic: GDAL writes the temp file through its descriptor
+    std::snprintf(fd_path, sizeof fd_path, "/proc/self/fd/%d", s->tmp.fd);
+    st = db_gdal_tiff_open(fd_path, im, &s->tiff, err);
+    if (st != DAYBAKE_OK) {
+      db_fail_prefix(err, st, "%s: ", path);
+      db_image_stream_discard(s);
+      return st;
+    }
+    *out = s;
+    return DAYBAKE_OK;
+  }
+  if (!(s->f = fdopen(s->tmp.fd, "w+b"))) {
+    db_image_stream_discard(s);
+    return fail(err, DAYBAKE_E_IO, std::string(path) + ": cannot open the temp file: " + std::strerror(errno));
+  }
+  s->tmp.fd = -1; // f owns it now
+  try {
+    s->proxy.reset(new OIIO::Filesystem::IOFile(s->f, OIIO::Filesystem::IOProxy::Write));
+    auto o = OIIO::ImageOutput::create(path);
+    if (!o) {
+      st = fail(err, DAYBAKE_E_UNSUPPORTED, std::string(path) + ": no OpenImageIO writer for this extension: " + OIIO::geterror());
+    } else if (!o->supports("ioproxy") || !o->set_ioproxy(s->proxy.get())) {
+      st = fail(err, DAYBAKE_E_UNSUPPORTED, std::string(path) + ": this OpenImageIO cannot write the format to an open file");
+    } else {
+      OIIO::ImageSpec spec = make_spec(*im, compression, std::strcmp(o->format_name(), "png") == 0);
+      if (!o->open(s->tmp.path, spec))
+        st = fail(err, DAYBAKE_E_IO, std::string(s->tmp.path) + ": cannot open for writing: " + o->geterror());
+      else
+        s->out = std::move(o);
+    }
+  } catch (const std::exception &e) {
+    st = fail(err, DAYBAKE_E_IO, std::string(s->tmp.path) + ": OpenImageIO: " + e.what());
+  } catch (...) {
+    st = fail(err, DAYBAKE_E_IO, std::string(s->tmp.path) + ": OpenImageIO: unknown exception");
+  }
+  if (st != DAYBAKE_OK) {
+    db_image_stream_discard(s);
+    return st;
+  }
+  *out = s;
+  return DAYBAKE_OK;
+}
+
+daybake_status db_image_stream_rows(db_image_stream *s, const void *pixels, int rows, daybake_error *err) {
+  if (rows < 0 || s->y + rows > s->height)
+    return fail(err, DAYBAKE_E_INTERNAL, s->path + ": rows " + std::to_string(s->y) + ".." + std::to_string(s->y + rows) +
+                                             " of a " + std::to_string(s->height) + "-row image");
+  if (s->tiff) {
+    daybake_status st = db_gdal_tiff_rows(s->tiff, pixels, rows, err);
+    if (st != DAYBAKE_OK) return db_fail_prefix(err, st, "%s: ", s->path.c_str());
+    s->y += rows;
+    return DAYBAKE_OK;
+  }
+  try {
+    if (rows && !s->out->write_scanlines(s->y, s->y + rows, 0, s->type, pixels))
+      return fail(err, DAYBAKE_E_IO, s->path + ": write failed: " + s->out->geterror());
+  } catch (const std::exception &e) {
+    return fail(err, DAYBAKE_E_IO, s->path + ": OpenImageIO: " + e.what());
+  } catch (...) {
+    return fail(err, DAYBAKE_E_IO, s->path + ": OpenImageIO: unknown exception");
+  }
+  s->y += rows;
+  return DAYBAKE_OK;
+}
+
+daybake_status db_image_stream_commit(db_image_stream *s, daybake_error *err) {
+  daybake_status st = DAYBAKE_OK;
+  if (s->y != s->height)
+    st = fail(err, DAYBAKE_E_INTERNAL, s->path + ": " + std::to_string(s->y) + " of " + std::to_string(s->height) +
+                                           " rows written");
+  if (s->tiff) {
+    st = db_gdal_tiff_close(s->tiff, st, err);
+    s->tiff = nullptr;
+    if (st != DAYBAKE_OK) db_fail_prefix(err, st, "%s: ", s->path.c_str());
+  } else {
+    std::string msg;
+    bool ok = true;
+    try {
+      ok = stream_close(s, msg);
+    } catch (...) {
+      ok = false;
+      msg = "OpenImageIO: exception while closing";
+    }
+    if (!ok && st == DAYBAKE_OK) st = fail(err, DAYBAKE_E_IO, s->path + ": close failed: " + msg);
+  }
+  if (st == DAYBAKE_OK) st = db_temp_commit(&s->tmp, s->path.c_str(), err);
+  else db_temp_discard(&s->tmp);
+  delete s;
+  return st;
+}
+
+void db_image_stream_discard(db_image_stream *s) {
+  if (!s) return;
+  if (s->tiff) db_gdal_tiff_close(s->tiff, DAYBAKE_E_INTERNAL, nullptr);
+  s->tiff = nullptr;
+  std::string msg;
+  try {
+    stream_close(s, msg);
+  } catch (...) {
+  }
+  db_temp_discard(&s->tmp);
+  delete s;
 }
 
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err) {

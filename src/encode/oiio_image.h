@@ -68,6 +68,27 @@ daybake_status db_image_read_fd(const char *path, int fd, long long max_samples,
  * reads ':' as a separator; "Software" and "DateTime" as the TIFF tags), im->geo's CRS, geotransform and NoData as GeoTIFF keys. */
 daybake_status db_gdal_write_tiff(const char *write_path, const db_image *im, daybake_error *err);
 
+/* The same TIFF written by rows: open sets everything but the pixels (im->pixels unused), rows
+ * appends the next `rows` full-width rows (top to bottom), close flushes, checks that every row
+ * came and frees t (st: the caller's status so far; a failure is kept). Writing all rows in one
+ * call is db_gdal_write_tiff, so the bytes do not depend on how the rows are split. */
+typedef struct db_gdal_tiff db_gdal_tiff;
+daybake_status db_gdal_tiff_open(const char *write_path, const db_image *im, db_gdal_tiff **out, daybake_error *err);
+daybake_status db_gdal_tiff_rows(db_gdal_tiff *t, const void *pixels, int rows, daybake_error *err);
+daybake_status db_gdal_tiff_close(db_gdal_tiff *t, daybake_status st, daybake_error *err);
+
+/* One image written by rows, as db_image_write_atomic writes it whole (same temp file, IOProxy or
+ * GDAL, rename when complete), so that a frame never has to be in memory at once: open takes
+ * im's size, type, attributes and georeferencing (im->pixels unused), rows appends the next rows
+ * top to bottom (OIIO write_scanlines; GDAL RasterIO windows for TIFF), commit renames the file
+ * into place after the last row, discard removes it. Both free s. */
+typedef struct db_image_stream db_image_stream;
+daybake_status db_image_stream_open(const char *path, const db_image *im, const char *compression,
+                                    db_image_stream **out, daybake_error *err);
+daybake_status db_image_stream_rows(db_image_stream *s, const void *pixels, int rows, daybake_error *err);
+daybake_status db_image_stream_commit(db_image_stream *s, daybake_error *err);
+void db_image_stream_discard(db_image_stream *s);
+
 /* 1 when OpenImageIO can write files with this name's extension. */
 int db_image_format_supported(const char *path);
 

@@ -60,6 +60,31 @@ void db_checksum_pixels(const void *data, size_t count, size_t elem_size, char h
   XXH3_freeState(st);
 }
 
+struct db_checksum_stream { XXH3_state_t *st; };
+
+db_checksum_stream *db_checksum_stream_new(void) {
+  db_checksum_stream *cs = malloc(sizeof *cs);
+  if (!cs) return NULL;
+  if (!(cs->st = XXH3_createState())) { free(cs); return NULL; }
+  XXH3_128bits_reset(cs->st);
+  return cs;
+}
+
+void db_checksum_stream_add(db_checksum_stream *cs, const void *data, size_t count, size_t elem_size) {
+  hash_update_le(cs->st, data, count, elem_size);
+}
+
+void db_checksum_stream_end(db_checksum_stream *cs, char hex[33]) {
+  hash_hex(XXH3_128bits_digest(cs->st), hex);
+  db_checksum_stream_free(cs);
+}
+
+void db_checksum_stream_free(db_checksum_stream *cs) {
+  if (!cs) return;
+  XXH3_freeState(cs->st);
+  free(cs);
+}
+
 typedef struct file_hash { XXH3_state_t *st; } file_hash;
 
 static int hash_subimage(void *ctx, int subimage, const db_image *im) {

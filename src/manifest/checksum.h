@@ -10,6 +10,15 @@
  * byte order. */
 void db_checksum_pixels(const void *data, size_t count, size_t elem_size, char hex[33]);
 
+/* The same checksum over pixels that come in pieces (rows of a frame, in order): the digest of
+ * the concatenation, so a frame written strip by strip gets the checksum of the whole frame. */
+typedef struct db_checksum_stream db_checksum_stream;
+db_checksum_stream *db_checksum_stream_new(void); /* NULL when out of memory */
+void db_checksum_stream_add(db_checksum_stream *cs, const void *data, size_t count, size_t elem_size);
+/* Writes the digest and frees cs. */
+void db_checksum_stream_end(db_checksum_stream *cs, char hex[33]);
+void db_checksum_stream_free(db_checksum_stream *cs);
+
 /* daybake_checksum_image_file with verify's rules: nofollow refuses a symlink, max_samples bounds
  * each subimage (0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT). */
 daybake_status db_checksum_image_file(const char *path, int nofollow, long long max_samples, char hex[33],

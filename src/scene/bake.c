@@ -464,7 +464,9 @@ static daybake_status open_images(const daybake_scene *sc, const char *dir, bake
     io.color = st->color;
     io.colorspace = nonempty(sc->output.image_colorspace);
     daybake_raster_geo geo;
-    io.geo = scene_raster_geo(st->geo, st->hm, sc->terrain.nodata_hole, &geo);
+    /* The whole map's holes, not the window's: every part's frames declare the NoData of the
+     * whole-map bake, so a part's bytes are its strip of the whole bake's. */
+    io.geo = scene_raster_geo(st->geo, st->fc ? frame_context_map(st->fc) : st->hm, sc->terrain.nodata_hole, &geo);
     if (io.geo && st->tile.count && geo.has_transform) /* the strip's first row */
       geo.transform[3] += st->tile.row0 * geo.transform[5];
     if ((s = daybake_sink_images_open(&io, &st->images, err)) != DAYBAKE_OK) return db_fail_prefix(err, s, "output.images: ");

@@ -440,8 +440,12 @@ static daybake_status copy_file(const char *src, const char *dst, daybake_error 
   return db_temp_commit(&t, dst, err);
 }
 
+/* A part's strip, decoded: either copied into its rows of a whole frame (dst), or handed to `take`
+ * as it is (the reader's buffer), so a merge holds one strip, not a frame. */
+typedef daybake_status (*strip_take)(void *ctx, const void *pixels, int rows, daybake_error *err);
+
 typedef struct strip_read {
-  void *dst;                /* the whole frame */
+  void *dst;                /* the whole frame, or NULL: take */
   size_t row_bytes;
   int row0, rows, width, channels;
   db_pixel_type type;
@@ -449,6 +453,9 @@ typedef struct strip_read {
   const char *path;
   daybake_error *err;
   int bad;
+  strip_take take;
+  void *take_ctx;
+  daybake_status taken;
 } strip_read;
 
 static int strip_visit(void *ctx, int subimage, const db_image *im) {
@@ -462,28 +469,62 @@ static int strip_visit(void *ctx, int subimage, const db_image *im) {
     r->bad = 1;
     return 1;
   }
-  memcpy((char *)r->dst + (size_t)r->row0 * r->row_bytes, im->pixels, (size_t)r->rows * r->row_bytes);
+  if (r->dst) memcpy((char *)r->dst + (size_t)r->row0 * r->row_bytes, im->pixels, (size_t)r->rows * r->row_bytes);
+  else if ((r->taken = r->take(r->take_ctx, im->pixels, r->rows, r->err)) != DAYBAKE_OK) return 1;
   return 0;
+}
+
+static daybake_status read_strip_to(const part *p, const char *rel, void *dst, strip_take take, void *take_ctx,
+                                    db_pixel_type type, int channels, daybake_error *err) {
+  char path[DAYBAKE_PATH_MAX * 3];
+  snprintf(path, sizeof path, "%s/%s", p->folder, rel);
+  strip_read r = {dst, (size_t)p->width * (size_t)channels * db_pixel_type_size(type), p->row0, p->rows, p->width,
+                  channels, type, 0, path, err, 0, take, take_ctx, DAYBAKE_OK};
+  daybake_status s = db_image_read(path, strip_visit, &r, err);
+  if (s != DAYBAKE_OK) return s;
+  if (r.taken != DAYBAKE_OK) return r.taken;
+  if (r.bad) return err ? err->status : DAYBAKE_E_FORMAT;
+  if (!r.seen) return db_fail(err, DAYBAKE_E_FORMAT, "%s: no image", path);
+  return DAYBAKE_OK;
 }
 
 /* Reads the strip of frame `index` at path (pattern relative to the part) into its rows of dst. */
 static daybake_status read_strip(const part *p, const char *rel, void *dst, db_pixel_type type, int channels,
                                  daybake_error *err) {
-  char path[DAYBAKE_PATH_MAX * 3];
-  snprintf(path, sizeof path, "%s/%s", p->folder, rel);
-  strip_read r = {dst, (size_t)p->width * (size_t)channels * db_pixel_type_size(type), p->row0, p->rows, p->width,
-                  channels, type, 0, path, err, 0};
-  daybake_status s = db_image_read(path, strip_visit, &r, err);
-  if (s != DAYBAKE_OK) return s;
-  if (r.bad) return err ? err->status : DAYBAKE_E_FORMAT;
-  if (!r.seen) return db_fail(err, DAYBAKE_E_FORMAT, "%s: no image", path);
-  return DAYBAKE_OK;
+  return read_strip_to(p, rel, dst, NULL, NULL, type, channels, err);
+}
+
+/* Hands a strip to `take` (NULL dst): the reader's buffer is the only copy. */
+static daybake_status stream_strip(const part *p, const char *rel, strip_take take, void *ctx, db_pixel_type type,
+                                   int channels, daybake_error *err) {
+  return read_strip_to(p, rel, NULL, take, ctx, type, channels, err);
 }
 
 static int pixel_type_of(const char *name, db_pixel_type *t) {
   for (int i = DB_PIXEL_U8; i <= DB_PIXEL_FLOAT; i++)
     if (name && !strcmp(name, db_pixel_type_name((db_pixel_type)i))) { *t = (db_pixel_type)i; return 0; }
   return -1;
+}
+
+/* One stitched frame file being written: each part's strip is checked against its part's checksum
+ * (the file may have changed since the checks), then appended to the file and to the frame's
+ * checksum. */
+typedef struct image_out {
+  db_image_stream *out;
+  db_checksum_stream *sum;
+  size_t elem, row_count;
+  char name[DAYBAKE_PATH_MAX * 3];
+  const char *want;
+} image_out;
+
+static daybake_status image_take(void *ctx, const void *pixels, int rows, daybake_error *err) {
+  image_out *o = ctx;
+  char hex[33];
+  size_t count = (size_t)rows * o->row_count;
+  db_checksum_pixels(pixels, count, o->elem, hex);
+  if (!o->want || strcmp(hex, o->want)) return db_fail(err, DAYBAKE_E_MISMATCH, "%s: changed since it was checked", o->name);
+  db_checksum_stream_add(o->sum, pixels, count, o->elem);
+  return db_image_stream_rows(o->out, pixels, rows, err);
 }
 
 /* Frame f of the image sequence into the output folder; rec gets what the manifest lists. */
@@ -509,39 +550,36 @@ static daybake_status merge_image(merge_ctx *c, const char *out, int f, const da
   db_pixel_type type;
   if (pixel_type_of(rec->pixel_type, &type) != 0 || rec->channels < 1 || rec->channels > 4)
     return db_fail(err, DAYBAKE_E_FORMAT, "%s: frame %d: no pixel type and channels", p->manifest, f);
-  size_t count = (size_t)c->width * (size_t)c->height * (size_t)rec->channels;
-  void *px = db_alloc(count, db_pixel_type_size(type), err);
-  if (!px) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "frame %d: ", f);
-  daybake_status s = DAYBAKE_OK;
+  /* Strip by strip, in row order, into one open file: the file and the frame's checksum (over the
+   * concatenated rows, the same bytes as the whole frame) are the ones a whole-frame write makes. */
+  const char *space = c->sc->output.image_colorspace[0] ? c->sc->output.image_colorspace
+                      : db_has_ext(rec->file, ".exr") ? "lin_rec709" : "srgb_texture";
+  db_image_attr attrs[DB_FRAME_ATTRS];
+  daybake_heightmap holes;
+  memset(&holes, 0, sizeof holes);
+  holes.holes = (size_t)json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0);
+  daybake_raster_geo g;
+  db_image im = {.width = c->width, .height = c->height, .channels = rec->channels, .type = type, .pixels = NULL,
+                 .attrs = attrs, .geo = scene_raster_geo(geo, &holes, c->sc->terrain.nodata_hole, &g)};
+  im.nattrs = db_frame_attrs(info, space, attrs);
+  image_out o = {NULL, db_checksum_stream_new(), db_pixel_type_size(type), (size_t)c->width * (size_t)rec->channels, "", NULL};
+  if (!o.sum) return db_fail(err, DAYBAKE_E_NOMEM, "frame %d: cannot allocate the hash state", f);
+  daybake_status s = db_mkdir_parents(dst, err);
+  if (s == DAYBAKE_OK) s = db_image_stream_open(dst, &im, db_has_ext(dst, ".exr") ? "zip" : NULL, &o.out, err);
   for (int t = 0; s == DAYBAKE_OK && t < c->tiles; t++) {
     const part *q = part_of(c, t, f);
     const db_json *qf = &q->frames->items[f - q->first];
-    s = read_strip(q, json_str(qf, "file"), px, type, rec->channels, err);
-    if (s == DAYBAKE_OK) {
-      char hex[33];
-      size_t off = (size_t)q->row0 * (size_t)c->width * (size_t)rec->channels;
-      db_checksum_pixels((const char *)px + off * db_pixel_type_size(type),
-                         (size_t)q->rows * (size_t)c->width * (size_t)rec->channels, db_pixel_type_size(type), hex);
-      if (strcmp(hex, json_str(qf, "checksum")))
-        s = db_fail(err, DAYBAKE_E_MISMATCH, "%s/%s: changed since it was checked", q->folder, json_str(qf, "file"));
-    }
+    o.want = json_str(qf, "checksum");
+    snprintf(o.name, sizeof o.name, "%s/%s", q->folder, json_str(qf, "file"));
+    s = stream_strip(q, json_str(qf, "file"), image_take, &o, type, rec->channels, err);
   }
   if (s == DAYBAKE_OK) {
-    const char *space = c->sc->output.image_colorspace[0] ? c->sc->output.image_colorspace
-                        : db_has_ext(rec->file, ".exr") ? "lin_rec709" : "srgb_texture";
-    db_image_attr attrs[DB_FRAME_ATTRS];
-    daybake_heightmap holes;
-    memset(&holes, 0, sizeof holes);
-    holes.holes = (size_t)json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0);
-    daybake_raster_geo g;
-    db_image im = {.width = c->width, .height = c->height, .channels = rec->channels, .type = type, .pixels = px,
-                   .attrs = attrs, .geo = scene_raster_geo(geo, &holes, c->sc->terrain.nodata_hole, &g)};
-    im.nattrs = db_frame_attrs(info, space, attrs);
-    db_checksum_pixels(px, count, db_pixel_type_size(type), rec->checksum);
-    s = db_mkdir_parents(dst, err);
-    if (s == DAYBAKE_OK) s = db_image_write_atomic(dst, &im, 1, db_has_ext(dst, ".exr") ? "zip" : NULL, NULL, NULL, err);
+    s = db_image_stream_commit(o.out, err);
+    db_checksum_stream_end(o.sum, rec->checksum);
+  } else {
+    db_image_stream_discard(o.out);
+    db_checksum_stream_free(o.sum);
   }
-  free(px);
   return s;
 }
 
