@@ -48,6 +48,12 @@ typedef struct daybake_sink daybake_sink;
 /* Sends one frame. On failure the sink is left to daybake_sink_abort. */
 daybake_status daybake_sink_add_frame(daybake_sink *sink, const daybake_frame *frame,
                                       daybake_frame_record *record, daybake_error *err);
+/* Sends rows y0 .. y0 + rows - 1 of a frame (pixels: those rows; frame: the info and whole size),
+ * in order; only for a sink that takes rows (daybake_sink_takes_rows). */
+daybake_status daybake_sink_add_rows(daybake_sink *sink, const daybake_frame *frame, int y0, int rows,
+                                     const float *pixels, daybake_error *err);
+/* 1 when the sink takes frames in rows (it never needs a whole frame from its caller). */
+int daybake_sink_takes_rows(const daybake_sink *sink);
 /* Completes the output (trailers, indexes). */
 daybake_status daybake_sink_finish(daybake_sink *sink, daybake_error *err);
 /* After a failure or interrupt: keeps what is complete and valid (finalising a video with the
@@ -79,6 +85,12 @@ typedef struct daybake_sink_ops {
   /* Optional: after abort, what it could not keep ("" when all went well), e.g. a video that could
    * not be finalised on a full disk; the bake adds it to its failure message. */
   const char *(*abort_note)(void *self);
+  /* Optional: a frame in rows, top to bottom, for a caller that holds a strip, not a frame (a
+   * merge): frame gives the frame's info and whole size (its pixels unused), pixels the `rows`
+   * rows from row y0; the frame is complete when its last row has come. The bytes are those of
+   * add_frame with the whole frame. */
+  daybake_status (*add_rows)(void *self, const daybake_frame *frame, int y0, int rows, const float *pixels,
+                             daybake_error *err);
 } daybake_sink_ops;
 daybake_sink *daybake_sink_new(const daybake_sink_ops *ops, void *self, daybake_error *err);
 

@@ -78,6 +78,9 @@ typedef struct daybake_merge_result {
   /* When the parts do not make a whole bake: one line per problem, each naming the part (its
    * folder, tile and frames) and what is wrong, then "  rerun: COMMAND". */
   char problems[16384];
+  /* What the merge holds for pixels (it prints it as its planned memory), one frame's size as a
+   * merge that held whole frames held it, and the process's peak resident set at the end. */
+  long long planned_bytes, frame_bytes, peak_bytes;
 } daybake_merge_result;
 
 /* Joins the parts of `scene`'s bake found in DIR (the parts a plan.json there lists, else every

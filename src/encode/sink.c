@@ -26,6 +26,15 @@ daybake_status daybake_sink_add_frame(daybake_sink *sink, const daybake_frame *f
   return sink->ops->add_frame(sink->self, frame, record, err);
 }
 
+daybake_status daybake_sink_add_rows(daybake_sink *sink, const daybake_frame *frame, int y0, int rows,
+                                     const float *pixels, daybake_error *err) {
+  if (sink->done) return db_fail(err, DAYBAKE_E_INTERNAL, "%s: rows sent after finish", sink->ops->name);
+  if (!sink->ops->add_rows) return db_fail(err, DAYBAKE_E_INTERNAL, "%s: takes whole frames only", sink->ops->name);
+  return sink->ops->add_rows(sink->self, frame, y0, rows, pixels, err);
+}
+
+int daybake_sink_takes_rows(const daybake_sink *sink) { return sink->ops->add_rows != NULL; }
+
 daybake_status daybake_sink_finish(daybake_sink *sink, daybake_error *err) {
   if (sink->done) return DAYBAKE_OK;
   sink->done = 1;

@@ -70,7 +70,10 @@ typedef struct video_sink {
   int pic_w, pic_h;             /* the picture after scaling (the source size when not scaled) */
   int scaled;
   struct SwsContext *fsws;      /* scaled: scene-linear float source -> float picture */
-  float *planes;                /* scaled colour frames: the source, then the picture, as G, B, R planes */
+  float *planes;                /* scaled colour frames: the picture as G, B, R planes */
+  float *slice;                 /* scaled colour frames: the rows being scaled as G, B, R planes */
+  size_t slice_count;
+  int next_row;                 /* the frame's next source row (frames may come in rows) */
   enum AVPixelFormat pix_fmt, src_fmt;
   AVFormatContext *fmt;
   AVCodecContext *enc;
@@ -140,6 +143,9 @@ static void video_release(video_sink *v) {
   v->fsws = NULL;
   free(v->planes);
   v->planes = NULL;
+  free(v->slice);
+  v->slice = NULL;
+  v->slice_count = 0;
   free(v->work);
   free(v->packed);
   v->work = NULL;
@@ -338,7 +344,7 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
       return db_fail(err, DAYBAKE_E_UNSUPPORTED, "video %s: swscale cannot scale %s %dx%d to %dx%d", v->path,
                      av_get_pix_fmt_name(ff), f->width, f->height, v->enc_w, v->enc_h);
     if (f->channels == 3) {
-      size_t planes = 3 * ((size_t)f->width * (size_t)f->height + (size_t)v->enc_w * (size_t)v->enc_h);
+      size_t planes = 3 * (size_t)v->enc_w * (size_t)v->enc_h;
       if (!(v->planes = db_alloc(planes, sizeof(float), err))) return DAYBAKE_E_NOMEM;
     }
   }
@@ -365,30 +371,41 @@ static daybake_status video_start(video_sink *v, const daybake_frame *f, daybake
   return DAYBAKE_OK;
 }
 
-/* Scales the source frame into v->work (the picture), in float. */
-static void video_scale(video_sink *v, const float *src) {
-  int w = v->width, h = v->height, pw = v->pic_w, ph = v->pic_h;
+/* Scales source rows y0 .. y0 + rows - 1 into v->work (the picture), in float: swscale takes the
+ * frame as slices in order, top to bottom, and writes each picture row once the source rows it
+ * covers have come, so only the picture is held (a whole frame is one slice). */
+static daybake_status video_scale_rows(video_sink *v, const float *src, int y0, int rows, daybake_error *err) {
+  int w = v->width, pw = v->pic_w, ph = v->pic_h;
   if (v->channels == 1) {
     const uint8_t *sd[4] = {(const uint8_t *)src, NULL, NULL, NULL};
     int ss[4] = {w * 4, 0, 0, 0};
     uint8_t *dd[4] = {(uint8_t *)v->work, NULL, NULL, NULL};
     int ds[4] = {pw * 4, 0, 0, 0};
-    sws_scale(v->fsws, sd, ss, 0, h, dd, ds);
-    return;
+    sws_scale(v->fsws, sd, ss, y0, rows, dd, ds);
+    return DAYBAKE_OK;
   }
   /* GBRP plane order: 0 = G, 1 = B, 2 = R. */
   static const int plane_of[3] = {2, 0, 1};
-  size_t n = (size_t)w * (size_t)h, pn = (size_t)pw * (size_t)ph;
-  float *in = v->planes, *out = v->planes + 3 * n;
+  size_t n = (size_t)w * (size_t)rows, pn = (size_t)pw * (size_t)ph;
+  if (3 * n > v->slice_count) {
+    float *g = db_alloc(3 * n, sizeof *g, err);
+    if (!g) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "video %s: ", v->path);
+    free(v->slice);
+    v->slice = g;
+    v->slice_count = 3 * n;
+  }
+  float *in = v->slice, *out = v->planes;
   for (size_t i = 0; i < n; i++)
     for (int c = 0; c < 3; c++) in[(size_t)plane_of[c] * n + i] = src[3 * i + (size_t)c];
   const uint8_t *sd[4] = {(const uint8_t *)in, (const uint8_t *)(in + n), (const uint8_t *)(in + 2 * n), NULL};
   int ss[4] = {w * 4, w * 4, w * 4, 0};
   uint8_t *dd[4] = {(uint8_t *)out, (uint8_t *)(out + pn), (uint8_t *)(out + 2 * pn), NULL};
   int ds[4] = {pw * 4, pw * 4, pw * 4, 0};
-  sws_scale(v->fsws, sd, ss, 0, h, dd, ds);
-  for (size_t i = 0; i < pn; i++)
-    for (int c = 0; c < 3; c++) v->work[3 * i + (size_t)c] = out[(size_t)plane_of[c] * pn + i];
+  sws_scale(v->fsws, sd, ss, y0, rows, dd, ds);
+  if (y0 + rows == v->height)
+    for (size_t i = 0; i < pn; i++)
+      for (int c = 0; c < 3; c++) v->work[3 * i + (size_t)c] = out[(size_t)plane_of[c] * pn + i];
+  return DAYBAKE_OK;
 }
 
 /* Quantises v->work into v->packed (interleaved, padded by repeating the last column and row). */
@@ -410,23 +427,47 @@ static void video_pack(video_sink *v) {
   }
 }
 
-static daybake_status video_add_frame(void *self, const daybake_frame *f, daybake_frame_record *record,
-                                      daybake_error *err) {
+static daybake_status video_emit(video_sink *v, const daybake_frame *f, daybake_error *err);
+
+/* Rows y0 .. y0 + rows - 1 of a frame (f: its info and whole size; pixels: those rows), in order;
+ * the frame is encoded when its last row has come. */
+static daybake_status video_add_rows(void *self, const daybake_frame *f, int y0, int rows, const float *pixels,
+                                     daybake_error *err) {
   video_sink *v = self;
-  (void)record; /* one file for the whole sequence: no per-frame file or checksum */
-  if (!f || !f->pixels || f->width <= 0 || f->height <= 0 || (f->channels != 1 && f->channels != 3))
+  if (!f || !pixels || f->width <= 0 || f->height <= 0 || (f->channels != 1 && f->channels != 3) || rows < 1 ||
+      y0 < 0 || y0 + rows > f->height)
     return db_fail(err, DAYBAKE_E_INVALID, "video %s: frame %d: needs pixels, a positive size and 1 or 3 channels",
                    v->path, f ? f->info.index : -1);
-  if (!v->started && (!v->enc || (f->width == v->width && f->height == v->height && f->channels == v->channels))) {
+  if (y0 == 0 && !v->started && (!v->enc || (f->width == v->width && f->height == v->height && f->channels == v->channels))) {
     daybake_status s = video_start(v, f, err);
     if (s != DAYBAKE_OK) return s;
   } else if (f->width != v->width || f->height != v->height || f->channels != v->channels) {
     return db_fail(err, DAYBAKE_E_INVALID, "video %s: frame %d is %dx%dx%d, earlier frames were %dx%dx%d", v->path,
                    f->info.index, f->width, f->height, f->channels, v->width, v->height, v->channels);
   }
+  if (y0 != v->next_row)
+    return db_fail(err, DAYBAKE_E_INVALID, "video %s: frame %d: rows from %d, where row %d is next", v->path, f->info.index,
+                   y0, v->next_row);
+  if (v->scaled) {
+    daybake_status s = video_scale_rows(v, pixels, y0, rows, err);
+    if (s != DAYBAKE_OK) return s;
+  } else {
+    size_t row = (size_t)f->width * (size_t)f->channels;
+    memcpy(v->work + (size_t)y0 * row, pixels, (size_t)rows * row * sizeof(float));
+  }
+  v->next_row = y0 + rows == f->height ? 0 : y0 + rows;
+  return v->next_row ? DAYBAKE_OK : video_emit(v, f, err);
+}
+
+static daybake_status video_add_frame(void *self, const daybake_frame *f, daybake_frame_record *record,
+                                      daybake_error *err) {
+  (void)record; /* one file for the whole sequence: no per-frame file or checksum */
+  return video_add_rows(self, f, 0, f ? f->height : 0, f ? f->pixels : NULL, err);
+}
+
+/* The picture in v->work, complete: overlay, colour, packing and the encoder. */
+static daybake_status video_emit(video_sink *v, const daybake_frame *f, daybake_error *err) {
   size_t count = (size_t)v->pic_w * (size_t)v->pic_h;
-  if (v->scaled) video_scale(v, f->pixels);
-  else memcpy(v->work, f->pixels, count * (size_t)f->channels * sizeof(float));
   if (v->overlay) db_overlay_draw(v->work, v->pic_w, v->pic_h, f->channels, &f->info);
   if (v->proc) {
     double t0 = db_sink_clock();
@@ -520,7 +561,7 @@ static double video_color_seconds(void *self) { return ((video_sink *)self)->col
 static const char *video_abort_note(void *self) { return ((video_sink *)self)->abort_note; }
 
 static const daybake_sink_ops video_ops = {
-  .name = "video", .add_frame = video_add_frame, .finish = video_finish, .abort = video_abort,
+  .name = "video", .add_frame = video_add_frame, .add_rows = video_add_rows, .finish = video_finish, .abort = video_abort,
   .destroy = video_destroy, .color_seconds = video_color_seconds, .abort_note = video_abort_note,
 };
 

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -643,11 +644,84 @@ static daybake_status copy_member(daybake_manifest *m, const db_json *from, cons
   return s;
 }
 
+/* A staged strip handed to every sink that takes rows, in row order. */
+typedef struct rows_out {
+  daybake_sink **sinks;
+  int nsinks, y;
+  const daybake_frame *frame;
+} rows_out;
+
+static daybake_status rows_take(void *ctx, const void *pixels, int rows, daybake_error *err) {
+  rows_out *r = ctx;
+  for (int k = 0; k < r->nsinks; k++) {
+    daybake_status s = daybake_sink_add_rows(r->sinks[k], r->frame, r->y, rows, pixels, err);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "frame %d: %s: ", r->frame->info.index, daybake_sink_name(r->sinks[k]));
+  }
+  r->y += rows;
+  return DAYBAKE_OK;
+}
+
+/* What the merge holds for pixels, the figure it prints as its planned memory: the largest strip
+ * as decoded (a stitched frame's stored type; a staged float lightmap), the video's picture
+ * buffers (the scaled picture in float, planar and packed copies, the encoder's YUV frame), and
+ * what cannot come in strips: a whole float frame for the sinks that take only whole frames
+ * (texture arrays and their own buffers), the sun-hours sums of the whole map. *frame = one
+ * frame's bytes as the merge held it before it streamed (float lightmap, stitched frame). */
+static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int cols, int rows, double *frame) {
+  const daybake_scene *sc = c->sc;
+  double W = c->width, H = c->height, ch = c->channels, strip = 0;
+  for (int i = 0; i < c->nparts; i++)
+    if (c->parts[i].rows > strip) strip = c->parts[i].rows;
+  double img = 0, bytes = 0;
+  *frame = 0;
+  if (sc->output.images[0] && c->nparts && c->parts[0].frames && c->parts[0].frames->count) {
+    const db_json *f0 = &c->parts[0].frames->items[0];
+    db_pixel_type t;
+    int ich = json_int(f0, "channels", 1);
+    img = pixel_type_of(json_str(f0, "pixel_type"), &t) == 0 ? (double)db_pixel_type_size(t) * ich : 4.0 * ich;
+    bytes += c->tiles > 1 ? strip * W * img : 65536;
+    *frame += W * H * img;
+  }
+  if (nsinks > 0) {
+    *frame += W * H * ch * 4;
+    bytes += by_rows ? strip * W * ch * 4 : W * H * ch * 4;
+    if (sc->output.video[0]) {
+      double longest = W > H ? W : H, k = sc->output.video_size > 0 && longest > sc->output.video_size ? sc->output.video_size / longest : 1;
+      double pic = (W * k + 2) * (H * k + 2);
+      bytes += pic * ch * 4 + pic * 3 * 2 + pic * 2; /* float picture, packed RGB, YUV frame */
+      if (k < 1 && ch == 3) bytes += pic * 3 * 4 + (by_rows ? strip : H) * W * 3 * 4; /* planes and slice */
+    }
+    if (sc->output.texture_array[0]) {
+      /* KTX2: RGBA float base, level and scratch and the stored level; an atlas: its canvas of
+       * every frame in 8 bits (both as their sinks allocate, see sink_ktx2.c and sink_stack.c) */
+      if (strstr(sc->output.texture_array, ".ktx2")) bytes += W * H * (3 * 16 + 8);
+      if (cols > 0) bytes += (double)cols * rows * W * H * ch + W * H * ch;
+      if (strstr(sc->output.texture_array, ".exr")) bytes += W * H * ch * 2;
+    }
+  }
+  if (sc->output.sun_hours[0] || sc->output.irradiation[0]) {
+    bytes += W * H * 16; /* two int64 sums a sample */
+    if (json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0) > 0) bytes += W * H * 4;
+  }
+  return bytes;
+}
+
+static void notice(const merge_ctx *c, const char *fmt, ...) DB_PRINTF(2, 3);
+static void notice(const merge_ctx *c, const char *fmt, ...) {
+  if (!c->opt->notice) return;
+  char buf[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  c->opt->notice(c->opt->user, buf);
+}
+
 static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_sun_frame *frames, const scene_geo *geo,
                                    daybake_error *err) {
   const daybake_scene *sc = c->sc;
   daybake_sink *sinks[MAX_DAY_SINKS];
-  int nsinks = 0, cols = 0, rows = 0, lock_fd = -1, listed = 0;
+  int nsinks = 0, cols = 0, rows = 0, lock_fd = -1, listed = 0, by_rows = 1;
   daybake_color_config *color = NULL;
   daybake_manifest *man = NULL;
   sun_hours *sunh = NULL;
@@ -674,8 +748,22 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
         s = db_fail(err, DAYBAKE_E_INVALID, "output.texture_array: the atlas would be %.4g samples, more than the image "
                     "size limit of %lld samples (--max-image-samples)", samples, limit);
     }
-    if (s == DAYBAKE_OK && nsinks > 0 && !(lm = db_alloc((size_t)c->width * (size_t)c->height * (size_t)c->channels, sizeof(float), err)))
+    /* Frames go to the sinks strip by strip when every sink takes rows (video); a texture array
+     * takes whole frames, so then the merge stacks the whole float frame. */
+    for (int k = 0; k < nsinks; k++)
+      if (!daybake_sink_takes_rows(sinks[k])) by_rows = 0;
+    if (s == DAYBAKE_OK && nsinks > 0 && !by_rows &&
+        !(lm = db_alloc((size_t)c->width * (size_t)c->height * (size_t)c->channels, sizeof(float), err)))
       s = db_fail_prefix(err, DAYBAKE_E_NOMEM, "a %d x %d lightmap: ", c->width, c->height);
+  }
+  if (s == DAYBAKE_OK) {
+    double frame, bytes = planned_bytes(c, by_rows, nsinks, cols, rows, &frame);
+    c->res->planned_bytes = (long long)bytes;
+    c->res->frame_bytes = (long long)frame;
+    notice(c, "merge: %d x %d map in %d strip(s); planned memory %.1f MiB (one frame %.1f MiB; %s)", c->width, c->height,
+           c->tiles, bytes / 1048576.0, frame / 1048576.0,
+           nsinks > 0 && !by_rows ? "whole frames for output.texture_array"
+           : c->tiles > 1 ? "strip by strip" : "frames copied");
   }
   if (s == DAYBAKE_OK && (shn[0][0] || shn[1][0])) {
     for (int i = 0; i < 2; i++) snprintf(shp[i], sizeof shp[i], "%s/%s", out, shn[i]);
@@ -725,7 +813,17 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
     daybake_frame_record rec;
     memset(&rec, 0, sizeof rec);
     if (sc->output.images[0] && (s = merge_image(c, out, f, &info, geo, &rec, err)) != DAYBAKE_OK) break;
-    if (lm) {
+    if (nsinks > 0 && by_rows) {
+      daybake_frame fr = {info, c->width, c->height, c->channels, NULL};
+      rows_out ro = {sinks, nsinks, 0, &fr};
+      for (int t = 0; s == DAYBAKE_OK && t < c->tiles; t++) {
+        const part *p = part_of(c, t, f);
+        char rel[DAYBAKE_PATH_MAX];
+        snprintf(rel, sizeof rel, p->staged, f);
+        s = stream_strip(p, rel, rows_take, &ro, DB_PIXEL_FLOAT, c->channels, err);
+      }
+      if (s != DAYBAKE_OK) break;
+    } else if (lm) {
       if ((s = staged_lightmap(c, f, lm, err)) != DAYBAKE_OK) break;
       daybake_frame fr = {info, c->width, c->height, c->channels, lm};
       for (int k = 0; s == DAYBAKE_OK && k < nsinks; k++) {
@@ -830,6 +928,11 @@ daybake_status daybake_merge(const daybake_scene *scene, const char *dir, const 
     if (vs != DAYBAKE_OK) s = db_fail_prefix(err, vs, "the merged manifest does not verify: ");
   }
   if (s == DAYBAKE_OK && opt.remove_staging) remove_staging(&c);
+  struct rusage ru;
+  if (s == DAYBAKE_OK && getrusage(RUSAGE_SELF, &ru) == 0) {
+    res->peak_bytes = (long long)ru.ru_maxrss * 1024;
+    notice(&c, "merge: peak memory %.1f MiB (the process's maximum resident set)", ru.ru_maxrss / 1024.0);
+  }
   free(frames);
   scene_geo_free(&geo);
   free_ctx(&c);
