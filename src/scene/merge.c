@@ -760,7 +760,7 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
     double frame, bytes = planned_bytes(c, by_rows, nsinks, cols, rows, &frame);
     c->res->planned_bytes = (long long)bytes;
     c->res->frame_bytes = (long long)frame;
-    notice(c, "merge: %d x %d map in %d strip(s); planned memory %.1f MiB (one frame %.1f MiB; %s)", c->width, c->height,
+    notice(c, "merge: %d x %d map in %d strip(s); planned memory %.2f MiB (one frame %.2f MiB; %s)", c->width, c->height,
            c->tiles, bytes / 1048576.0, frame / 1048576.0,
            nsinks > 0 && !by_rows ? "whole frames for output.texture_array"
            : c->tiles > 1 ? "strip by strip" : "frames copied");

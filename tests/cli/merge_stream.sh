@@ -1,0 +1,56 @@
+# End to end: a merge holds a strip, not a frame. Row strips of a 384^2 colour map (16-bit PNG
+# frames, a preview scaled with swscale slices) merge strip by strip: the merge's planned memory
+# is below one frame's, and every file is the single-process bake's bytes. GeoTIFF frames of a DEM
+# with holes: every tile part declares the whole map's NoData (0), also a part whose window has no
+# hole, and the stitched frames equal the whole bake's.
+source "$(dirname "$0")/common.sh"
+t=$(scratch merge_stream)
+cd "$t"
+sums() { grep -o '"checksum": *"[0-9a-f]\{32\}"' "$1" | sed 's/.*"\([0-9a-f]*\)"$/\1/'; }
+same_bake() {
+  [ "$(sums "$1/manifest.json")" = "$(sums "$2/manifest.json")" ] || fail "$2: merged checksums differ from the whole bake"
+  local f n=0
+  for f in $(cd "$1" && find . -type f ! -name manifest.json | sort); do
+    cmp -s "$1/$f" "$2/$f" || fail "$2: $f differs from the single-process bake"
+    n=$((n + 1))
+  done
+  [ "$n" -ge 3 ] || fail "$1: only $n files compared"
+}
+common=(--set terrain.size=384 --set sun.step=180 --set light.method=reference --set light.sun_color=1,0.9,0.8
+        --set output.images=frames/f_%04d.png --set output.image_bits=16 --set output.video_size=64
+        --set output.texture_array=)
+"$DAYBAKE_BIN" bake "${common[@]}" --out whole --quiet
+"$DAYBAKE_BIN" plan "${common[@]}" --tiles 4 --out tiles > /dev/null 2>&1
+bash tiles/jobs.txt
+"$DAYBAKE_BIN" merge tiles 2> merge.txt || fail "merge: $(cat merge.txt)"
+line=$(grep 'merge: 384 x 384 map in 4 strip(s); planned memory' merge.txt) || fail "no planned memory: $(cat merge.txt)"
+echo "$line" | grep -q 'strip by strip' || fail "not merged strip by strip: $line"
+planned=$(echo "$line" | sed 's/.*planned memory \([0-9.]*\) MiB.*/\1/')
+frame=$(echo "$line" | sed 's/.*one frame \([0-9.]*\) MiB.*/\1/')
+# 384 x 384 x 3: 1.69 MiB of float lightmap and 0.84 MiB of 16-bit PNG a frame; a strip is a quarter.
+awk -v p="$planned" -v f="$frame" 'BEGIN { exit !(f > 2.4 && p < f / 1.5) }' || fail "planned memory $planned MiB is not well below one frame's $frame MiB"
+grep -q 'merge: peak memory [0-9.]* MiB' merge.txt || fail "no peak memory: $(cat merge.txt)"
+same_bake whole tiles
+
+# GeoTIFF frames, holes in the north rows only (the sun's side is south: the south strip's window has none).
+gdal_translate -q -srcwin 200 200 96 96 -of ENVI "$DAYBAKE_SOURCE_DIR/presets/data/alps-montblanc.tif" crop.bin
+python3 - <<'PY'
+import struct
+d = bytearray(open('crop.bin', 'rb').read())
+for y in range(2, 6):
+    for x in range(10, 20):
+        struct.pack_into('<i', d, 4 * (y * 96 + x), -32768)
+open('crop.bin', 'wb').write(d)
+PY
+gdal_translate -q crop.bin holes.tif
+geo=(--set terrain.heightmap="$t/holes.tif" --set terrain.nodata_mode=hole --set sun.step=180 --set light.method=reference
+     --set output.images=frames/f_%04d.tif --set output.texture_array= --set output.video=)
+"$DAYBAKE_BIN" bake "${geo[@]}" --out gwhole --quiet 2>/dev/null
+"$DAYBAKE_BIN" plan "${geo[@]}" --tiles 3 --out gtiles > /dev/null 2>&1
+bash gtiles/jobs.txt 2>/dev/null
+for f in gwhole/frames/*.tif gtiles/parts/*/frames/*.tif; do
+  gdalinfo "$f" | grep -q 'NoData Value=0$' || fail "$f declares no NoData 0"
+done
+"$DAYBAKE_BIN" merge gtiles --quiet
+same_bake gwhole gtiles
+echo "ok: strip-by-strip merge below one frame's memory ($planned of $frame MiB), same bytes; tile GeoTIFFs declare the map's NoData"
