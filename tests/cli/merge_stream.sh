@@ -32,12 +32,12 @@ awk -v p="$planned" -v f="$frame" 'BEGIN { exit !(f > 2.4 && p < f / 1.5) }' || 
 grep -q 'merge: peak memory [0-9.]* MiB' merge.txt || fail "no peak memory: $(cat merge.txt)"
 same_bake whole tiles
 
-# GeoTIFF frames, holes in the north rows only (the sun's side is south: the south strip's window has none).
+# GeoTIFF frames, holes in the south rows only: the north strip's window (halo toward the day's suns) has none.
 gdal_translate -q -srcwin 200 200 96 96 -of ENVI "$DAYBAKE_SOURCE_DIR/presets/data/alps-montblanc.tif" crop.bin
 python3 - <<'PY'
 import struct
 d = bytearray(open('crop.bin', 'rb').read())
-for y in range(2, 6):
+for y in range(90, 94):
     for x in range(10, 20):
         struct.pack_into('<i', d, 4 * (y * 96 + x), -32768)
 open('crop.bin', 'wb').write(d)
