@@ -57,8 +57,10 @@ typedef struct sink_ktx2 {
   db_sink_color color;
   db_sink_color color_linear; /* AUTO without a colour space: used if the first frame picks R8_UNORM */
   db_buf frames_json;
-  float *base, *level, *tmp; /* linear level 0, the current level, its converted copy */
+  float *base, *level, *tmp; /* linear level 0 and the current level (mipmaps only), a converted copy */
   unsigned char *stored;
+  size_t tmp_count, stored_count; /* floats / bytes held: rows of level 0 or a whole mip level */
+  int started, next_row;     /* frames may come in rows (next_row: the frame's next row) */
 } sink_ktx2;
 
 static size_t texel_bytes(const ktx2_format_info *f) { return (size_t)f->channels * (f->half ? 2 : 1); }
@@ -131,10 +133,12 @@ static daybake_status sink_ktx2_start(sink_ktx2 *s, const daybake_frame *frame, 
     int m = s->width > s->height ? s->width : s->height;
     while ((m >> s->levels) >= 1) s->levels++;
   }
+  /* Without mipmaps level 0 is encoded as its rows come, so only those rows are held; the mip
+   * chain filters each level from the whole level above, so it keeps level 0 and a level. */
   size_t n = (size_t)s->width * s->height * 4;
-  if (!(s->base = db_alloc(n, sizeof(float), err)) || !(s->level = db_alloc(n, sizeof(float), err)) ||
-      !(s->tmp = db_alloc(n, sizeof(float), err)) || !(s->stored = db_alloc(n, 2, err)))
+  if (s->mipmaps && (!(s->base = db_alloc(n, sizeof(float), err)) || !(s->level = db_alloc(n, sizeof(float), err))))
     return DAYBAKE_E_NOMEM;
+  s->started = 1;
   for (int l = 0; l < s->levels; l++) {
     snprintf(s->level_path[l], sizeof s->level_path[l], "level %d scratch file", l);
     if (!(s->level_file[l] = db_scratch_file(s->path, err))) return DAYBAKE_E_IO;
@@ -142,12 +146,59 @@ static daybake_status sink_ktx2_start(sink_ktx2 *s, const daybake_frame *frame, 
   return DAYBAKE_OK;
 }
 
-static daybake_status sink_ktx2_add_frame(void *self, const daybake_frame *frame, daybake_frame_record *record,
-                                          daybake_error *err) {
-  sink_ktx2 *s = self;
-  daybake_status st = db_frame_check(frame, "texture_array", err);
+/* Grows the converted copy and the stored bytes to `values` samples. */
+static daybake_status ktx2_room(sink_ktx2 *s, size_t values, daybake_error *err) {
+  if (values > s->tmp_count) {
+    float *t = db_alloc(values, sizeof *t, err);
+    if (!t) return DAYBAKE_E_NOMEM;
+    free(s->tmp);
+    s->tmp = t;
+    s->tmp_count = values;
+  }
+  if (values * 2 > s->stored_count) {
+    unsigned char *b = db_alloc(values, 2, err);
+    if (!b) return DAYBAKE_E_NOMEM;
+    free(s->stored);
+    s->stored = b;
+    s->stored_count = values * 2;
+  }
+  return DAYBAKE_OK;
+}
+
+/* n texels of level l in linear light (in tmp, or copied there from lin): encoded to the output
+ * space only now (filtered in linear light before), stored and appended to the level's file. */
+static daybake_status ktx2_put(sink_ktx2 *s, int l, const float *lin, size_t n, daybake_error *err) {
+  int ch = s->fmt.channels;
+  size_t values = n * ch;
+  daybake_status st = ktx2_room(s, values, err);
   if (st != DAYBAKE_OK) return st;
-  if (s->layers_written == 0 && !s->base && (st = sink_ktx2_start(s, frame, err)) != DAYBAKE_OK) return st;
+  if (lin != s->tmp) memcpy(s->tmp, lin, values * sizeof(float));
+  if ((st = db_sink_color_apply_inplace(&s->color, s->tmp, n, ch, err)) != DAYBAKE_OK)
+    return db_fail_prefix(err, st, "%s: ", s->path);
+  if (s->fmt.half)
+    for (size_t i = 0; i < values; i++) {
+      uint16_t hv = db_float_to_half(s->tmp[i]);
+      s->stored[2 * i] = (unsigned char)(hv & 0xff);
+      s->stored[2 * i + 1] = (unsigned char)(hv >> 8);
+    }
+  else db_quantize_u8(s->tmp, values, s->stored);
+  size_t bytes = values * (s->fmt.half ? 2 : 1);
+  if (fwrite(s->stored, 1, bytes, s->level_file[l]) != bytes)
+    return db_fail(err, DAYBAKE_E_IO, "%s: cannot write temp file %s: %s", s->path, s->level_path[l], strerror(errno));
+  return DAYBAKE_OK;
+}
+
+static daybake_status sink_ktx2_add_rows(void *self, const daybake_frame *frame, int y0, int rows, const float *pixels,
+                                         daybake_error *err) {
+  sink_ktx2 *s = self;
+  daybake_frame whole = frame ? *frame : (daybake_frame){0};
+  whole.pixels = pixels;
+  daybake_status st = db_frame_check(frame ? &whole : NULL, "texture_array", err);
+  if (st != DAYBAKE_OK) return st;
+  if (rows < 1 || y0 < 0 || y0 + rows > frame->height || y0 != s->next_row)
+    return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d: rows %d..%d, where row %d is next", s->path, frame->info.index,
+                   y0, y0 + rows - 1, s->next_row);
+  if (!s->started && (st = sink_ktx2_start(s, frame, err)) != DAYBAKE_OK) return st;
   if (frame->width != s->width || frame->height != s->height || frame->channels != s->in_channels)
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d is %dx%dx%d, the first layer was %dx%dx%d", s->path,
                    frame->info.index, frame->width, frame->height, frame->channels, s->width, s->height, s->in_channels);
@@ -155,46 +206,35 @@ static daybake_status sink_ktx2_add_frame(void *self, const daybake_frame *frame
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d is one more than the %d layers announced", s->path,
                    frame->info.index, s->layers);
 
-  /* level 0 in linear light, in the format's channel layout */
-  size_t count = (size_t)s->width * s->height;
+  /* these rows of level 0 in linear light, in the format's channel layout */
+  size_t count = (size_t)s->width * rows;
   int ch = s->fmt.channels;
-  if (ch == 4) db_expand_rgba(frame->pixels, count, frame->channels, s->base);
-  else if (frame->channels == 1) memcpy(s->base, frame->pixels, count * sizeof(float));
+  float *lin;
+  if (s->mipmaps) lin = s->base + (size_t)y0 * s->width * ch;
+  else if ((st = ktx2_room(s, count * ch, err)) != DAYBAKE_OK) return st;
+  else lin = s->tmp;
+  if (ch == 4) db_expand_rgba(pixels, count, frame->channels, lin);
+  else if (frame->channels == 1) memcpy(lin, pixels, count * sizeof(float));
   else /* a grey format from colour frames: Rec.709 luminance (the working space is linear) */
     for (size_t i = 0; i < count; i++) {
-      const float *p = frame->pixels + 3 * i;
-      s->base[i] = (float)(0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]);
+      const float *p = pixels + 3 * i;
+      lin[i] = (float)(0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]);
     }
+  if ((st = ktx2_put(s, 0, lin, count, err)) != DAYBAKE_OK) return st;
+  s->next_row = y0 + rows == frame->height ? 0 : y0 + rows;
+  if (s->next_row) return DAYBAKE_OK;
 
   /* Each level is filtered from the one above (base holds it): exact halves make this the box
    * filter of level 0, at 4/3 of one level's cost instead of one full pass per level; odd sizes
    * weight a partly covered texel by its mean, the usual approximation. */
-  for (int l = 0; l < s->levels; l++) {
+  for (int l = 1; l < s->levels; l++) {
     int w = level_dim(s->width, l), h = level_dim(s->height, l);
-    size_t n = (size_t)w * h;
-    if (l == 0) memcpy(s->tmp, s->base, n * ch * sizeof(float));
-    else {
-      int pw = level_dim(s->width, l - 1), ph = level_dim(s->height, l - 1);
-      if ((st = box_downsample(s->base, pw, ph, ch, w, h, s->level, err)) != DAYBAKE_OK) return st;
-      float *t = s->base;
-      s->base = s->level;
-      s->level = t;
-      memcpy(s->tmp, s->base, n * ch * sizeof(float));
-    }
-    /* filtered in linear light above; encoded to the output space only now */
-    if ((st = db_sink_color_apply_inplace(&s->color, s->tmp, n, ch, err)) != DAYBAKE_OK)
-      return db_fail_prefix(err, st, "%s: ", s->path);
-    size_t values = n * ch;
-    if (s->fmt.half)
-      for (size_t i = 0; i < values; i++) {
-        uint16_t hv = db_float_to_half(s->tmp[i]);
-        s->stored[2 * i] = (unsigned char)(hv & 0xff);
-        s->stored[2 * i + 1] = (unsigned char)(hv >> 8);
-      }
-    else db_quantize_u8(s->tmp, values, s->stored);
-    size_t bytes = values * (s->fmt.half ? 2 : 1);
-    if (fwrite(s->stored, 1, bytes, s->level_file[l]) != bytes)
-      return db_fail(err, DAYBAKE_E_IO, "%s: cannot write temp file %s: %s", s->path, s->level_path[l], strerror(errno));
+    int pw = level_dim(s->width, l - 1), ph = level_dim(s->height, l - 1);
+    if ((st = box_downsample(s->base, pw, ph, ch, w, h, s->level, err)) != DAYBAKE_OK) return st;
+    float *t = s->base;
+    s->base = s->level;
+    s->level = t;
+    if ((st = ktx2_put(s, l, s->base, (size_t)w * h, err)) != DAYBAKE_OK) return st;
   }
 
   db_buf *b = &s->frames_json;
@@ -208,6 +248,12 @@ static daybake_status sink_ktx2_add_frame(void *self, const daybake_frame *frame
   else db_buf_puts(b, ", \"azimuth\": null, \"elevation\": null}");
   s->layers_written++;
   return DAYBAKE_OK;
+}
+
+static daybake_status sink_ktx2_add_frame(void *self, const daybake_frame *frame, daybake_frame_record *record,
+                                          daybake_error *err) {
+  (void)record;
+  return sink_ktx2_add_rows(self, frame, 0, frame ? frame->height : 0, frame ? frame->pixels : NULL, err);
 }
 
 /* The Basic Data Format Descriptor (KDFS 1.3 section 5), dfdTotalSize included. */
@@ -381,6 +427,7 @@ static double sink_ktx2_color_seconds(void *self) {
 static const daybake_sink_ops sink_ktx2_ops = {
   .name = "texture_array",
   .add_frame = sink_ktx2_add_frame,
+  .add_rows = sink_ktx2_add_rows,
   .finish = sink_ktx2_finish,
   .abort = sink_ktx2_abort,
   .destroy = sink_ktx2_destroy,

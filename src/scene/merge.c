@@ -692,9 +692,13 @@ static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int col
       if (k < 1 && ch == 3) bytes += pic * 3 * 4 + (by_rows ? strip : H) * W * 3 * 4; /* planes and slice */
     }
     if (sc->output.texture_array[0]) {
-      /* KTX2: RGBA float base, level and scratch and the stored level; an atlas: its canvas of
-       * every frame in 8 bits (both as their sinks allocate, see sink_ktx2.c and sink_stack.c) */
-      if (strstr(sc->output.texture_array, ".ktx2")) bytes += W * H * (3 * 16 + 8);
+      /* KTX2 (sink_ktx2.c): the rows being encoded (RGBA float and stored); with mipmaps level 0
+       * and a level in RGBA float and the largest mip level's copies. An atlas (sink_stack.c): its
+       * canvas of every frame in 8 bits; multi-part EXR: one frame in half. */
+      if (strstr(sc->output.texture_array, ".ktx2")) {
+        bytes += (by_rows ? strip : H) * W * (16 + 8);
+        if (sc->output.mipmaps) bytes += W * H * 2 * 16 + W * H / 4 * (16 + 8);
+      }
       if (cols > 0) bytes += (double)cols * rows * W * H * ch + W * H * ch;
       if (strstr(sc->output.texture_array, ".exr")) bytes += W * H * ch * 2;
     }
@@ -762,7 +766,7 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
     c->res->frame_bytes = (long long)frame;
     notice(c, "merge: %d x %d map in %d strip(s); planned memory %.2f MiB (one frame %.2f MiB; %s)", c->width, c->height,
            c->tiles, bytes / 1048576.0, frame / 1048576.0,
-           nsinks > 0 && !by_rows ? "whole frames for output.texture_array"
+           nsinks > 0 && !by_rows ? "whole frames for the atlas or multi-part EXR of output.texture_array"
            : c->tiles > 1 ? "strip by strip" : "frames copied");
   }
   if (s == DAYBAKE_OK && (shn[0][0] || shn[1][0])) {

@@ -1,8 +1,9 @@
 # End to end: a merge holds a strip, not a frame. Row strips of a 384^2 colour map (16-bit PNG
-# frames, a preview scaled with swscale slices) merge strip by strip: the merge's planned memory
-# is below one frame's, and every file is the single-process bake's bytes. GeoTIFF frames of a DEM
-# with holes: every tile part declares the whole map's NoData (0), also a part whose window has no
-# hole, and the stitched frames equal the whole bake's.
+# frames, a preview scaled with swscale slices, an sRGB KTX2 array) merge strip by strip: the
+# merge's planned memory is below one frame's, and every file is the single-process bake's bytes.
+# GeoTIFF frames of a DEM with holes (and a mipmapped KTX2 fed by rows): every tile part declares
+# the whole map's NoData (0), also a part whose window has no hole, and the merge equals the whole
+# bake.
 source "$(dirname "$0")/common.sh"
 t=$(scratch merge_stream)
 cd "$t"
@@ -18,16 +19,16 @@ same_bake() {
 }
 common=(--set terrain.size=384 --set sun.step=180 --set light.method=reference --set light.sun_color=1,0.9,0.8
         --set output.images=frames/f_%04d.png --set output.image_bits=16 --set output.video_size=64
-        --set output.texture_array=)
+        --set output.texture_array=t.ktx2 --set output.texture_format=rgba8_srgb)
 "$DAYBAKE_BIN" bake "${common[@]}" --out whole --quiet
-"$DAYBAKE_BIN" plan "${common[@]}" --tiles 4 --out tiles > /dev/null 2>&1
+"$DAYBAKE_BIN" plan "${common[@]}" --tiles 6 --out tiles > /dev/null 2>&1
 bash tiles/jobs.txt
 "$DAYBAKE_BIN" merge tiles 2> merge.txt || fail "merge: $(cat merge.txt)"
-line=$(grep 'merge: 384 x 384 map in 4 strip(s); planned memory' merge.txt) || fail "no planned memory: $(cat merge.txt)"
+line=$(grep 'merge: 384 x 384 map in 6 strip(s); planned memory' merge.txt) || fail "no planned memory: $(cat merge.txt)"
 echo "$line" | grep -q 'strip by strip' || fail "not merged strip by strip: $line"
 planned=$(echo "$line" | sed 's/.*planned memory \([0-9.]*\) MiB.*/\1/')
 frame=$(echo "$line" | sed 's/.*one frame \([0-9.]*\) MiB.*/\1/')
-# 384 x 384 x 3: 1.69 MiB of float lightmap and 0.84 MiB of 16-bit PNG a frame; a strip is a quarter.
+# 384 x 384 x 3: 1.69 MiB of float lightmap and 0.84 MiB of 16-bit PNG a frame; a strip is a sixth (with the KTX2 rows in RGBA float and 8 bits).
 awk -v p="$planned" -v f="$frame" 'BEGIN { exit !(f > 2.4 && p < f / 1.5) }' || fail "planned memory $planned MiB is not well below one frame's $frame MiB"
 grep -q 'merge: peak memory [0-9.]* MiB' merge.txt || fail "no peak memory: $(cat merge.txt)"
 same_bake whole tiles
@@ -44,7 +45,8 @@ open('crop.bin', 'wb').write(d)
 PY
 gdal_translate -q crop.bin holes.tif
 geo=(--set terrain.heightmap="$t/holes.tif" --set terrain.nodata_mode=hole --set sun.step=180 --set light.method=reference
-     --set output.images=frames/f_%04d.tif --set output.texture_array= --set output.video=)
+     --set output.images=frames/f_%04d.tif --set output.texture_array=g.ktx2 --set output.mipmaps=true
+     --set output.texture_format=rgba8_srgb --set output.video=)
 "$DAYBAKE_BIN" bake "${geo[@]}" --out gwhole --quiet 2>/dev/null
 "$DAYBAKE_BIN" plan "${geo[@]}" --tiles 3 --out gtiles > /dev/null 2>&1
 bash gtiles/jobs.txt 2>/dev/null
