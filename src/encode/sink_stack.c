@@ -2,9 +2,9 @@
  * its local time) and a flipbook atlas (frames in a near-square grid of one 8-bit image).
  *
  * Memory: the EXR stack appends each frame's half pixels to a nameless scratch file beside PATH
- * and assembles the file at finish one subimage at a time (one frame in memory); the atlas keeps
- * its 8-bit canvas
- * (columns*w x rows*h x channels bytes) in memory. Both appear under their name only at a
+ * as they come (frames may come in rows) and assembles the file at finish one subimage at a time
+ * (one half frame in memory); the atlas quantises rows into their cell as they come and keeps
+ * its 8-bit canvas (columns*w x rows*h x channels bytes) in memory. Both appear under their name only at a
  * successful finish (temp name + rename); abort removes every temp file. */
 #include <errno.h>
 #include <math.h>
@@ -33,7 +33,8 @@ typedef struct sink_stack {
   uint16_t *half_buf;
   /* atlas */
   int columns, rows;
-  uint8_t *canvas, *cell;
+  uint8_t *canvas;
+  int next_row;        /* frames may come in rows: the frame's next row */
 } sink_stack;
 
 /* Near-square: the fewest columns c with c*c >= n, then as many rows as needed. */
@@ -79,8 +80,7 @@ static daybake_status stack_first_frame(sink_stack *s, const daybake_frame *fram
   if (s->atlas) {
     atlas_grid(s->frames_expected, &s->columns, &s->rows);
     s->canvas = db_calloc(n * s->columns, (size_t)s->rows, err);
-    s->cell = db_alloc(n, 1, err);
-    return s->canvas && s->cell ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
+    return s->canvas ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
   }
   if (!(s->half_buf = db_alloc(n, sizeof *s->half_buf, err))) return DAYBAKE_E_NOMEM;
   snprintf(s->tmp_frames, sizeof s->tmp_frames, "%s (scratch file)", s->path);
@@ -88,11 +88,19 @@ static daybake_status stack_first_frame(sink_stack *s, const daybake_frame *fram
   return s->frames_file ? DAYBAKE_OK : DAYBAKE_E_IO;
 }
 
-static daybake_status sink_stack_add_frame(void *self, const daybake_frame *frame, daybake_frame_record *record,
-                                           daybake_error *err) {
+/* Rows y0 .. y0 + rows - 1 of a frame (frame: its info and whole size; pixels: those rows), in
+ * order: the atlas quantises them into their cell of the canvas, the EXR stack appends them in
+ * half to its scratch file, so a caller never needs the whole frame. */
+static daybake_status sink_stack_add_rows(void *self, const daybake_frame *frame, int y0, int rows, const float *pixels,
+                                          daybake_error *err) {
   sink_stack *s = self;
-  daybake_status st = db_frame_check(frame, s->atlas ? "atlas" : "exr_layers", err);
+  daybake_frame part = frame ? *frame : (daybake_frame){0};
+  part.pixels = pixels;
+  daybake_status st = db_frame_check(frame ? &part : NULL, s->atlas ? "atlas" : "exr_layers", err);
   if (st != DAYBAKE_OK) return st;
+  if (rows < 1 || y0 < 0 || y0 + rows > frame->height || y0 != s->next_row)
+    return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d: rows %d..%d, where row %d is next", s->path, frame->info.index,
+                   y0, y0 + rows - 1, s->next_row);
   if (s->count == 0 && !s->frames_file && !s->canvas && (st = stack_first_frame(s, frame, err)) != DAYBAKE_OK) return st;
   if (frame->width != s->width || frame->height != s->height || frame->channels != s->channels)
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d is %dx%dx%d, the first was %dx%dx%d", s->path, frame->info.index,
@@ -101,22 +109,29 @@ static daybake_status sink_stack_add_frame(void *self, const daybake_frame *fram
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d is one more than the %d frames announced", s->path,
                    frame->info.index, s->frames_expected);
   const float *px;
-  daybake_status cs = db_sink_color_apply(&s->color, frame, &px, err);
+  part.height = rows;
+  daybake_status cs = db_sink_color_apply(&s->color, &part, &px, err);
   if (cs != DAYBAKE_OK) return cs;
-  size_t n = (size_t)s->width * s->height * s->channels;
+  size_t row_values = (size_t)s->width * s->channels, n = row_values * rows;
   if (s->atlas) {
-    db_quantize_u8(px, n, s->cell);
     int col = s->count % s->columns, row = s->count / s->columns;
-    size_t row_bytes = (size_t)s->width * s->channels, canvas_row = row_bytes * s->columns;
-    for (int y = 0; y < s->height; y++)
-      memcpy(s->canvas + ((size_t)row * s->height + y) * canvas_row + (size_t)col * row_bytes,
-             s->cell + (size_t)y * row_bytes, row_bytes);
+    size_t canvas_row = row_values * s->columns;
+    for (int y = 0; y < rows; y++)
+      db_quantize_u8(px + (size_t)y * row_values, row_values,
+                     s->canvas + ((size_t)row * s->height + y0 + y) * canvas_row + (size_t)col * row_values);
   } else {
     db_quantize_half(px, n, s->half_buf);
     if (fwrite(s->half_buf, sizeof *s->half_buf, n, s->frames_file) != n)
       return db_fail(err, DAYBAKE_E_IO, "%s: cannot write: %s", s->tmp_frames, strerror(errno));
   }
-  return stack_remember(s, frame, err);
+  s->next_row = y0 + rows == frame->height ? 0 : y0 + rows;
+  return s->next_row ? DAYBAKE_OK : stack_remember(s, frame, err);
+}
+
+static daybake_status sink_stack_add_frame(void *self, const daybake_frame *frame, daybake_frame_record *record,
+                                           daybake_error *err) {
+  (void)record;
+  return sink_stack_add_rows(self, frame, 0, frame ? frame->height : 0, frame ? frame->pixels : NULL, err);
 }
 
 typedef struct exr_loader { sink_stack *s; } exr_loader;
@@ -195,8 +210,7 @@ static void sink_stack_destroy(void *self) {
   free(s->infos);
   free(s->half_buf);
   free(s->canvas);
-  free(s->cell);
-  free(s);
+    free(s);
 }
 
 static double sink_stack_color_seconds(void *self) {
@@ -205,11 +219,11 @@ static double sink_stack_color_seconds(void *self) {
 }
 
 static const daybake_sink_ops sink_exr_layers_ops = {
-  .name = "exr_layers", .add_frame = sink_stack_add_frame, .finish = sink_stack_finish,
+  .name = "exr_layers", .add_frame = sink_stack_add_frame, .add_rows = sink_stack_add_rows, .finish = sink_stack_finish,
   .abort = sink_stack_abort, .destroy = sink_stack_destroy, .color_seconds = sink_stack_color_seconds,
 };
 static const daybake_sink_ops sink_atlas_ops = {
-  .name = "atlas", .add_frame = sink_stack_add_frame, .finish = sink_stack_finish,
+  .name = "atlas", .add_frame = sink_stack_add_frame, .add_rows = sink_stack_add_rows, .finish = sink_stack_finish,
   .abort = sink_stack_abort, .destroy = sink_stack_destroy, .color_seconds = sink_stack_color_seconds,
 };
 

@@ -662,11 +662,12 @@ static daybake_status rows_take(void *ctx, const void *pixels, int rows, daybake
 }
 
 /* What the merge holds for pixels, the figure it prints as its planned memory: the largest strip
- * as decoded (a stitched frame's stored type; a staged float lightmap), the video's picture
- * buffers (the scaled picture in float, planar and packed copies, the encoder's YUV frame), and
- * what cannot come in strips: a whole float frame for the sinks that take only whole frames
- * (texture arrays and their own buffers), the sun-hours sums of the whole map. *frame = one
- * frame's bytes as the merge held it before it streamed (float lightmap, stitched frame). */
+ * as decoded (a stitched frame's stored type; a staged float lightmap), the outputs' own buffers
+ * (the video's picture in float, planar and packed copies and YUV frame; KTX2's rows and, with
+ * mipmaps, two whole levels; the atlas canvas; the EXR stack's half frame), a whole float frame
+ * for a sink that takes only whole frames (none of the bake's), and the sun-hours sums of the
+ * whole map. *frame = one frame's bytes as a merge of whole frames held them (the float
+ * lightmap and the stitched frame). */
 static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int cols, int rows, double *frame) {
   const daybake_scene *sc = c->sc;
   double W = c->width, H = c->height, ch = c->channels, strip = 0;
@@ -699,8 +700,8 @@ static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int col
         bytes += (by_rows ? strip : H) * W * (16 + 8);
         if (sc->output.mipmaps) bytes += W * H * 2 * 16 + W * H / 4 * (16 + 8);
       }
-      if (cols > 0) bytes += (double)cols * rows * W * H * ch + W * H * ch;
-      if (strstr(sc->output.texture_array, ".exr")) bytes += W * H * ch * 2;
+      if (cols > 0) bytes += (double)cols * rows * W * H * ch;
+      if (strstr(sc->output.texture_array, ".exr")) bytes += W * H * ch * 2 + (by_rows ? strip : H) * W * ch * 4;
     }
   }
   if (sc->output.sun_hours[0] || sc->output.irradiation[0]) {
@@ -752,8 +753,8 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
         s = db_fail(err, DAYBAKE_E_INVALID, "output.texture_array: the atlas would be %.4g samples, more than the image "
                     "size limit of %lld samples (--max-image-samples)", samples, limit);
     }
-    /* Frames go to the sinks strip by strip when every sink takes rows (video); a texture array
-     * takes whole frames, so then the merge stacks the whole float frame. */
+    /* Frames go to the sinks strip by strip when every sink takes rows (all of the bake's do); a
+     * sink that takes only whole frames gets the whole float frame stacked from the strips. */
     for (int k = 0; k < nsinks; k++)
       if (!daybake_sink_takes_rows(sinks[k])) by_rows = 0;
     if (s == DAYBAKE_OK && nsinks > 0 && !by_rows &&
@@ -766,7 +767,7 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
     c->res->frame_bytes = (long long)frame;
     notice(c, "merge: %d x %d map in %d strip(s); planned memory %.2f MiB (one frame %.2f MiB; %s)", c->width, c->height,
            c->tiles, bytes / 1048576.0, frame / 1048576.0,
-           nsinks > 0 && !by_rows ? "whole frames for the atlas or multi-part EXR of output.texture_array"
+           nsinks > 0 && !by_rows ? "whole frames for an output that takes no rows"
            : c->tiles > 1 ? "strip by strip" : "frames copied");
   }
   if (s == DAYBAKE_OK && (shn[0][0] || shn[1][0])) {
