@@ -86,19 +86,37 @@ static daybake_status tiff_create(GDALDriverH drv, const char *path, const db_im
   return st;
 }
 
-static daybake_status tiff_rows(db_gdal_tiff *t, const void *pixels, int rows, daybake_error *err) {
-  if (rows < 0 || t->y + rows > t->height)
-    return db_fail(err, DAYBAKE_E_INTERNAL, "%s: rows %d..%d of a %d-row image", t->path, t->y, t->y + rows, t->height);
+static daybake_status tiff_window(db_gdal_tiff *t, const void *pixels, int rows, daybake_error *err) {
   int c = t->channels;
   size_t elem = t->elem;
-  /* A window of whole rows, in order: GDAL compresses each TIFF strip when it is complete, so the
-   * file is the one a single whole-image write makes. */
   CPLErr e = rows ? GDALDatasetRasterIO(t->ds, GF_Write, 0, t->y, t->width, rows, (void *)pixels, t->width, rows, t->type, c,
                                         NULL, (int)(elem * c), (GSpacing)(elem * c * t->width), (int)elem)
                   : CE_None;
   if (e != CE_None) return db_fail(err, DAYBAKE_E_IO, "%s: write failed: %s", t->path, db_gdal_text(&t->m));
   t->y += rows;
   return DAYBAKE_OK;
+}
+
+/* Windows of whole rows, in order. The rows up to the last TIFF strip they complete are written,
+ * then the bands' complete strips flushed from GDAL's block cache (compressed and appended in
+ * order, as a whole-image write appends them), so at most one incomplete strip stays cached; the
+ * rest of the rows wait in the cache for the next window. */
+static daybake_status tiff_rows(db_gdal_tiff *t, const void *pixels, int rows, daybake_error *err) {
+  if (rows < 0 || t->y + rows > t->height)
+    return db_fail(err, DAYBAKE_E_INTERNAL, "%s: rows %d..%d of a %d-row image", t->path, t->y, t->y + rows, t->height);
+  int bx = 0, by = 0;
+  GDALGetBlockSize(GDALGetRasterBand(t->ds, 1), &bx, &by);
+  int end = t->y + rows, full = by > 0 ? end / by * by : end;
+  if (end == t->height || full <= t->y) full = end == t->height ? end : t->y;
+  int first = full - t->y;
+  daybake_status st = tiff_window(t, pixels, first, err);
+  if (st == DAYBAKE_OK && first > 0 && end < t->height)
+    for (int b = 1; b <= t->channels; b++)
+      if (GDALFlushRasterCache(GDALGetRasterBand(t->ds, b)) != CE_None)
+        return db_fail(err, DAYBAKE_E_IO, "%s: write failed: %s", t->path, db_gdal_text(&t->m));
+  size_t row_bytes = t->elem * (size_t)t->channels * (size_t)t->width;
+  if (st == DAYBAKE_OK) st = tiff_window(t, (const char *)pixels + (size_t)first * row_bytes, rows - first, err);
+  return st;
 }
 
 /* GDAL 3.6's close returns nothing: a failure while flushing shows as a posted error. */

@@ -33,7 +33,9 @@ awk -v p="$planned" -v f="$frame" 'BEGIN { exit !(f > 2.4 && p < f / 1.5) }' || 
 grep -q 'merge: peak memory [0-9.]* MiB' merge.txt || fail "no peak memory: $(cat merge.txt)"
 same_bake whole tiles
 
-# GeoTIFF frames, holes in the south rows only: the north strip's window (halo toward the day's suns) has none.
+# 16-bit GeoTIFF frames (TIFF strips of 42 rows: the parts' 32-row strips end inside them, so the
+# writer flushes complete strips and keeps the rest), holes in the south rows only: the north
+# strip's window (its halo runs toward the day's suns) has none.
 gdal_translate -q -srcwin 200 200 96 96 -of ENVI "$DAYBAKE_SOURCE_DIR/presets/data/alps-montblanc.tif" crop.bin
 python3 - <<'PY'
 import struct
@@ -45,7 +47,7 @@ open('crop.bin', 'wb').write(d)
 PY
 gdal_translate -q crop.bin holes.tif
 geo=(--set terrain.heightmap="$t/holes.tif" --set terrain.nodata_mode=hole --set sun.step=180 --set light.method=reference
-     --set output.images=frames/f_%04d.tif --set output.texture_array=g.ktx2 --set output.mipmaps=true
+     --set output.images=frames/f_%04d.tif --set output.image_bits=16 --set output.texture_array=g.ktx2 --set output.mipmaps=true
      --set output.texture_format=rgba8_srgb --set output.video=)
 "$DAYBAKE_BIN" bake "${geo[@]}" --out gwhole --quiet 2>/dev/null
 "$DAYBAKE_BIN" plan "${geo[@]}" --tiles 3 --out gtiles > /dev/null 2>&1
