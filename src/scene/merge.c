@@ -3,10 +3,11 @@
  * scene, version and set of models; for every strip the ranges are disjoint and cover the day;
  * every part is complete and every frame file decodes to its checksum. A part that is missing,
  * failed or damaged is named with the command that bakes it again, and nothing is written.
- * Then the image sequence is copied (whole frames) or stitched by appending the strips' rows, and
- * the outputs made from the whole day (video, texture arrays, sun hours) are made by the bake's
- * own sinks from the staged float32 lightmaps and sun-hours sums, which hold exactly what a
- * single-process bake hands them, so they come out the same bytes. */
+ * Then the image sequence is copied (whole frames) or stitched by appending the strips' rows to
+ * the open frame file, and the outputs made from the whole day (video, texture arrays, sun hours)
+ * are made by the bake's own sinks from the staged float32 lightmaps, fed in rows strip by strip,
+ * and the sun-hours sums, which hold exactly what a single-process bake hands them, so they come
+ * out the same bytes. The merge holds a strip at a time, not a frame. */
 #define _XOPEN_SOURCE 700 /* realpath, opendir, fdopen */
 #include <dirent.h>
 #include <errno.h>
