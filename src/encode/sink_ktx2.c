@@ -3,10 +3,11 @@
  * identifier, header, index, level index, Basic Data Format Descriptor, key/value data, then
  * the levels smallest first, each aligned to lcm(texel size, 4); no supercompression.
  *
- * Memory: frames arrive one at a time, and each mip level's layers are appended to a nameless
- * scratch file beside PATH as they come, so memory stays at a few float copies of one frame
- * whatever the number of layers; finish() assembles a temp file from them (db_temp_open) and
- * renames it into place. */
+ * Memory: frames arrive one at a time (whole, or in rows), and each mip level's layers are
+ * appended to a nameless scratch file beside PATH as they come, so memory stays, whatever the
+ * number of layers, at the rows being encoded without mipmaps, and with mipmaps at level 0 and
+ * one level in float (each level is filtered from the whole level above); finish() assembles a
+ * temp file from them (db_temp_open) and renames it into place. */
 #define _POSIX_C_SOURCE 200809L /* fdopen */
 #include <errno.h>
 #include <math.h>

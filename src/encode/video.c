@@ -434,10 +434,12 @@ static daybake_status video_emit(video_sink *v, const daybake_frame *f, daybake_
 static daybake_status video_add_rows(void *self, const daybake_frame *f, int y0, int rows, const float *pixels,
                                      daybake_error *err) {
   video_sink *v = self;
-  if (!f || !pixels || f->width <= 0 || f->height <= 0 || (f->channels != 1 && f->channels != 3) || rows < 1 ||
-      y0 < 0 || y0 + rows > f->height)
+  if (!f || !pixels || f->width <= 0 || f->height <= 0 || (f->channels != 1 && f->channels != 3))
     return db_fail(err, DAYBAKE_E_INVALID, "video %s: frame %d: needs pixels, a positive size and 1 or 3 channels",
                    v->path, f ? f->info.index : -1);
+  if (rows < 1 || y0 < 0 || y0 + rows > f->height)
+    return db_fail(err, DAYBAKE_E_INVALID, "video %s: frame %d: rows %d..%d of a %d-row frame", v->path, f->info.index, y0,
+                   y0 + rows - 1, f->height);
   if (y0 == 0 && !v->started && (!v->enc || (f->width == v->width && f->height == v->height && f->channels == v->channels))) {
     daybake_status s = video_start(v, f, err);
     if (s != DAYBAKE_OK) return s;
