@@ -3,10 +3,11 @@
  * scene, version and set of models; for every strip the ranges are disjoint and cover the day;
  * every part is complete and every frame file decodes to its checksum. A part that is missing,
  * failed or damaged is named with the command that bakes it again, and nothing is written.
- * Then the image sequence is copied (whole frames) or stitched by appending the strips' rows, and
- * the outputs made from the whole day (video, texture arrays, sun hours) are made by the bake's
- * own sinks from the staged float32 lightmaps and sun-hours sums, which hold exactly what a
- * single-process bake hands them, so they come out the same bytes. */
+ * Then the image sequence is copied (whole frames) or stitched by appending the strips' rows to
+ * the open frame file, and the outputs made from the whole day (video, texture arrays, sun hours)
+ * are made by the bake's own sinks from the staged float32 lightmaps, fed in rows strip by strip,
+ * and the sun-hours sums, which hold exactly what a single-process bake hands them, so they come
+ * out the same bytes. The merge holds a strip at a time, not a frame. */
 #define _XOPEN_SOURCE 700 /* realpath, opendir, fdopen */
 #include <dirent.h>
 #include <errno.h>
@@ -15,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -440,8 +442,12 @@ static daybake_status copy_file(const char *src, const char *dst, daybake_error 
   return db_temp_commit(&t, dst, err);
 }
 
+/* A part's strip, decoded: either copied into its rows of a whole frame (dst), or handed to `take`
+ * as it is (the reader's buffer), so a merge holds one strip, not a frame. */
+typedef daybake_status (*strip_take)(void *ctx, const void *pixels, int rows, daybake_error *err);
+
 typedef struct strip_read {
-  void *dst;                /* the whole frame */
+  void *dst;                /* the whole frame, or NULL: take */
   size_t row_bytes;
   int row0, rows, width, channels;
   db_pixel_type type;
@@ -449,6 +455,9 @@ typedef struct strip_read {
   const char *path;
   daybake_error *err;
   int bad;
+  strip_take take;
+  void *take_ctx;
+  daybake_status taken;
 } strip_read;
 
 static int strip_visit(void *ctx, int subimage, const db_image *im) {
@@ -462,28 +471,62 @@ static int strip_visit(void *ctx, int subimage, const db_image *im) {
     r->bad = 1;
     return 1;
   }
-  memcpy((char *)r->dst + (size_t)r->row0 * r->row_bytes, im->pixels, (size_t)r->rows * r->row_bytes);
+  if (r->dst) memcpy((char *)r->dst + (size_t)r->row0 * r->row_bytes, im->pixels, (size_t)r->rows * r->row_bytes);
+  else if ((r->taken = r->take(r->take_ctx, im->pixels, r->rows, r->err)) != DAYBAKE_OK) return 1;
   return 0;
+}
+
+static daybake_status read_strip_to(const part *p, const char *rel, void *dst, strip_take take, void *take_ctx,
+                                    db_pixel_type type, int channels, daybake_error *err) {
+  char path[DAYBAKE_PATH_MAX * 3];
+  snprintf(path, sizeof path, "%s/%s", p->folder, rel);
+  strip_read r = {dst, (size_t)p->width * (size_t)channels * db_pixel_type_size(type), p->row0, p->rows, p->width,
+                  channels, type, 0, path, err, 0, take, take_ctx, DAYBAKE_OK};
+  daybake_status s = db_image_read(path, strip_visit, &r, err);
+  if (s != DAYBAKE_OK) return s;
+  if (r.taken != DAYBAKE_OK) return r.taken;
+  if (r.bad) return err ? err->status : DAYBAKE_E_FORMAT;
+  if (!r.seen) return db_fail(err, DAYBAKE_E_FORMAT, "%s: no image", path);
+  return DAYBAKE_OK;
 }
 
 /* Reads the strip of frame `index` at path (pattern relative to the part) into its rows of dst. */
 static daybake_status read_strip(const part *p, const char *rel, void *dst, db_pixel_type type, int channels,
                                  daybake_error *err) {
-  char path[DAYBAKE_PATH_MAX * 3];
-  snprintf(path, sizeof path, "%s/%s", p->folder, rel);
-  strip_read r = {dst, (size_t)p->width * (size_t)channels * db_pixel_type_size(type), p->row0, p->rows, p->width,
-                  channels, type, 0, path, err, 0};
-  daybake_status s = db_image_read(path, strip_visit, &r, err);
-  if (s != DAYBAKE_OK) return s;
-  if (r.bad) return err ? err->status : DAYBAKE_E_FORMAT;
-  if (!r.seen) return db_fail(err, DAYBAKE_E_FORMAT, "%s: no image", path);
-  return DAYBAKE_OK;
+  return read_strip_to(p, rel, dst, NULL, NULL, type, channels, err);
+}
+
+/* Hands a strip to `take` (NULL dst): the reader's buffer is the only copy. */
+static daybake_status stream_strip(const part *p, const char *rel, strip_take take, void *ctx, db_pixel_type type,
+                                   int channels, daybake_error *err) {
+  return read_strip_to(p, rel, NULL, take, ctx, type, channels, err);
 }
 
 static int pixel_type_of(const char *name, db_pixel_type *t) {
   for (int i = DB_PIXEL_U8; i <= DB_PIXEL_FLOAT; i++)
     if (name && !strcmp(name, db_pixel_type_name((db_pixel_type)i))) { *t = (db_pixel_type)i; return 0; }
   return -1;
+}
+
+/* One stitched frame file being written: each part's strip is checked against its part's checksum
+ * (the file may have changed since the checks), then appended to the file and to the frame's
+ * checksum. */
+typedef struct image_out {
+  db_image_stream *out;
+  db_checksum_stream *sum;
+  size_t elem, row_count;
+  char name[DAYBAKE_PATH_MAX * 3];
+  const char *want;
+} image_out;
+
+static daybake_status image_take(void *ctx, const void *pixels, int rows, daybake_error *err) {
+  image_out *o = ctx;
+  char hex[33];
+  size_t count = (size_t)rows * o->row_count;
+  db_checksum_pixels(pixels, count, o->elem, hex);
+  if (!o->want || strcmp(hex, o->want)) return db_fail(err, DAYBAKE_E_MISMATCH, "%s: changed since it was checked", o->name);
+  db_checksum_stream_add(o->sum, pixels, count, o->elem);
+  return db_image_stream_rows(o->out, pixels, rows, err);
 }
 
 /* Frame f of the image sequence into the output folder; rec gets what the manifest lists. */
@@ -509,39 +552,36 @@ static daybake_status merge_image(merge_ctx *c, const char *out, int f, const da
   db_pixel_type type;
   if (pixel_type_of(rec->pixel_type, &type) != 0 || rec->channels < 1 || rec->channels > 4)
     return db_fail(err, DAYBAKE_E_FORMAT, "%s: frame %d: no pixel type and channels", p->manifest, f);
-  size_t count = (size_t)c->width * (size_t)c->height * (size_t)rec->channels;
-  void *px = db_alloc(count, db_pixel_type_size(type), err);
-  if (!px) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "frame %d: ", f);
-  daybake_status s = DAYBAKE_OK;
+  /* Strip by strip, in row order, into one open file: the file and the frame's checksum (over the
+   * concatenated rows, the same bytes as the whole frame) are the ones a whole-frame write makes. */
+  const char *space = c->sc->output.image_colorspace[0] ? c->sc->output.image_colorspace
+                      : db_has_ext(rec->file, ".exr") ? "lin_rec709" : "srgb_texture";
+  db_image_attr attrs[DB_FRAME_ATTRS];
+  daybake_heightmap holes;
+  memset(&holes, 0, sizeof holes);
+  holes.holes = (size_t)json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0);
+  daybake_raster_geo g;
+  db_image im = {.width = c->width, .height = c->height, .channels = rec->channels, .type = type, .pixels = NULL,
+                 .attrs = attrs, .geo = scene_raster_geo(geo, &holes, c->sc->terrain.nodata_hole, &g)};
+  im.nattrs = db_frame_attrs(info, space, attrs);
+  image_out o = {NULL, db_checksum_stream_new(), db_pixel_type_size(type), (size_t)c->width * (size_t)rec->channels, "", NULL};
+  if (!o.sum) return db_fail(err, DAYBAKE_E_NOMEM, "frame %d: cannot allocate the hash state", f);
+  daybake_status s = db_mkdir_parents(dst, err);
+  if (s == DAYBAKE_OK) s = db_image_stream_open(dst, &im, db_has_ext(dst, ".exr") ? "zip" : NULL, &o.out, err);
   for (int t = 0; s == DAYBAKE_OK && t < c->tiles; t++) {
     const part *q = part_of(c, t, f);
     const db_json *qf = &q->frames->items[f - q->first];
-    s = read_strip(q, json_str(qf, "file"), px, type, rec->channels, err);
-    if (s == DAYBAKE_OK) {
-      char hex[33];
-      size_t off = (size_t)q->row0 * (size_t)c->width * (size_t)rec->channels;
-      db_checksum_pixels((const char *)px + off * db_pixel_type_size(type),
-                         (size_t)q->rows * (size_t)c->width * (size_t)rec->channels, db_pixel_type_size(type), hex);
-      if (strcmp(hex, json_str(qf, "checksum")))
-        s = db_fail(err, DAYBAKE_E_MISMATCH, "%s/%s: changed since it was checked", q->folder, json_str(qf, "file"));
-    }
+    o.want = json_str(qf, "checksum");
+    snprintf(o.name, sizeof o.name, "%s/%s", q->folder, json_str(qf, "file"));
+    s = stream_strip(q, json_str(qf, "file"), image_take, &o, type, rec->channels, err);
   }
   if (s == DAYBAKE_OK) {
-    const char *space = c->sc->output.image_colorspace[0] ? c->sc->output.image_colorspace
-                        : db_has_ext(rec->file, ".exr") ? "lin_rec709" : "srgb_texture";
-    db_image_attr attrs[DB_FRAME_ATTRS];
-    daybake_heightmap holes;
-    memset(&holes, 0, sizeof holes);
-    holes.holes = (size_t)json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0);
-    daybake_raster_geo g;
-    db_image im = {.width = c->width, .height = c->height, .channels = rec->channels, .type = type, .pixels = px,
-                   .attrs = attrs, .geo = scene_raster_geo(geo, &holes, c->sc->terrain.nodata_hole, &g)};
-    im.nattrs = db_frame_attrs(info, space, attrs);
-    db_checksum_pixels(px, count, db_pixel_type_size(type), rec->checksum);
-    s = db_mkdir_parents(dst, err);
-    if (s == DAYBAKE_OK) s = db_image_write_atomic(dst, &im, 1, db_has_ext(dst, ".exr") ? "zip" : NULL, NULL, NULL, err);
+    s = db_image_stream_commit(o.out, err);
+    db_checksum_stream_end(o.sum, rec->checksum);
+  } else {
+    db_image_stream_discard(o.out);
+    db_checksum_stream_free(o.sum);
   }
-  free(px);
   return s;
 }
 
@@ -605,11 +645,89 @@ static daybake_status copy_member(daybake_manifest *m, const db_json *from, cons
   return s;
 }
 
+/* A staged strip handed to every sink that takes rows, in row order. */
+typedef struct rows_out {
+  daybake_sink **sinks;
+  int nsinks, y;
+  const daybake_frame *frame;
+} rows_out;
+
+static daybake_status rows_take(void *ctx, const void *pixels, int rows, daybake_error *err) {
+  rows_out *r = ctx;
+  for (int k = 0; k < r->nsinks; k++) {
+    daybake_status s = daybake_sink_add_rows(r->sinks[k], r->frame, r->y, rows, pixels, err);
+    if (s != DAYBAKE_OK) return db_fail_prefix(err, s, "frame %d: %s: ", r->frame->info.index, daybake_sink_name(r->sinks[k]));
+  }
+  r->y += rows;
+  return DAYBAKE_OK;
+}
+
+/* What the merge holds for pixels, the figure it prints as its planned memory: the largest strip
+ * as decoded (a stitched frame's stored type; a staged float lightmap), the outputs' own buffers
+ * (the video's picture in float, planar and packed copies and YUV frame; KTX2's rows and, with
+ * mipmaps, two whole levels; the atlas canvas; the EXR stack's half frame), a whole float frame
+ * for a sink that takes only whole frames (none of the bake's), and the sun-hours sums of the
+ * whole map. *frame = one frame's bytes as a merge of whole frames held them (the float
+ * lightmap and the stitched frame). */
+static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int cols, int rows, double *frame) {
+  const daybake_scene *sc = c->sc;
+  double W = c->width, H = c->height, ch = c->channels, strip = 0;
+  for (int i = 0; i < c->nparts; i++)
+    if (c->parts[i].rows > strip) strip = c->parts[i].rows;
+  double img = 0, bytes = 0;
+  *frame = 0;
+  if (sc->output.images[0] && c->nparts && c->parts[0].frames && c->parts[0].frames->count) {
+    const db_json *f0 = &c->parts[0].frames->items[0];
+    db_pixel_type t;
+    int ich = json_int(f0, "channels", 1);
+    img = pixel_type_of(json_str(f0, "pixel_type"), &t) == 0 ? (double)db_pixel_type_size(t) * ich : 4.0 * ich;
+    bytes += c->tiles > 1 ? strip * W * img : 65536;
+    *frame += W * H * img;
+  }
+  if (nsinks > 0) {
+    *frame += W * H * ch * 4;
+    bytes += by_rows ? strip * W * ch * 4 : W * H * ch * 4;
+    if (sc->output.video[0]) {
+      double longest = W > H ? W : H, k = sc->output.video_size > 0 && longest > sc->output.video_size ? sc->output.video_size / longest : 1;
+      double pic = (W * k + 2) * (H * k + 2);
+      bytes += pic * ch * 4 + pic * 3 * 2 + pic * 2; /* float picture, packed RGB, YUV frame */
+      if (k < 1 && ch == 3) bytes += pic * 3 * 4 + (by_rows ? strip : H) * W * 3 * 4; /* planes and slice */
+    }
+    if (sc->output.texture_array[0]) {
+      /* KTX2 (sink_ktx2.c): the rows being encoded (RGBA float and stored); with mipmaps level 0
+       * and a level in RGBA float and the largest mip level's copies. An atlas (sink_stack.c): its
+       * canvas of every frame in 8 bits; multi-part EXR: one frame in half. */
+      if (strstr(sc->output.texture_array, ".ktx2")) {
+        bytes += (by_rows ? strip : H) * W * (16 + 8);
+        if (sc->output.mipmaps) bytes += W * H * 2 * 16 + W * H / 4 * (16 + 8);
+      }
+      if (cols > 0) bytes += (double)cols * rows * W * H * ch;
+      if (strstr(sc->output.texture_array, ".exr")) bytes += W * H * ch * 2 + (by_rows ? strip : H) * W * ch * 4;
+    }
+  }
+  if (sc->output.sun_hours[0] || sc->output.irradiation[0]) {
+    bytes += W * H * 16; /* two int64 sums a sample */
+    if (json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0) > 0) bytes += W * H * 4;
+  }
+  return bytes;
+}
+
+static void notice(const merge_ctx *c, const char *fmt, ...) DB_PRINTF(2, 3);
+static void notice(const merge_ctx *c, const char *fmt, ...) {
+  if (!c->opt->notice) return;
+  char buf[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  c->opt->notice(c->opt->user, buf);
+}
+
 static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_sun_frame *frames, const scene_geo *geo,
                                    daybake_error *err) {
   const daybake_scene *sc = c->sc;
   daybake_sink *sinks[MAX_DAY_SINKS];
-  int nsinks = 0, cols = 0, rows = 0, lock_fd = -1, listed = 0;
+  int nsinks = 0, cols = 0, rows = 0, lock_fd = -1, listed = 0, by_rows = 1;
   daybake_color_config *color = NULL;
   daybake_manifest *man = NULL;
   sun_hours *sunh = NULL;
@@ -636,8 +754,22 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
         s = db_fail(err, DAYBAKE_E_INVALID, "output.texture_array: the atlas would be %.4g samples, more than the image "
                     "size limit of %lld samples (--max-image-samples)", samples, limit);
     }
-    if (s == DAYBAKE_OK && nsinks > 0 && !(lm = db_alloc((size_t)c->width * (size_t)c->height * (size_t)c->channels, sizeof(float), err)))
+    /* Frames go to the sinks strip by strip when every sink takes rows (all of the bake's do); a
+     * sink that takes only whole frames gets the whole float frame stacked from the strips. */
+    for (int k = 0; k < nsinks; k++)
+      if (!daybake_sink_takes_rows(sinks[k])) by_rows = 0;
+    if (s == DAYBAKE_OK && nsinks > 0 && !by_rows &&
+        !(lm = db_alloc((size_t)c->width * (size_t)c->height * (size_t)c->channels, sizeof(float), err)))
       s = db_fail_prefix(err, DAYBAKE_E_NOMEM, "a %d x %d lightmap: ", c->width, c->height);
+  }
+  if (s == DAYBAKE_OK) {
+    double frame, bytes = planned_bytes(c, by_rows, nsinks, cols, rows, &frame);
+    c->res->planned_bytes = (long long)bytes;
+    c->res->frame_bytes = (long long)frame;
+    notice(c, "merge: %d x %d map in %d strip(s); planned memory %.2f MiB (one frame %.2f MiB; %s)", c->width, c->height,
+           c->tiles, bytes / 1048576.0, frame / 1048576.0,
+           nsinks > 0 && !by_rows ? "whole frames for an output that takes no rows"
+           : c->tiles > 1 ? "strip by strip" : "frames copied");
   }
   if (s == DAYBAKE_OK && (shn[0][0] || shn[1][0])) {
     for (int i = 0; i < 2; i++) snprintf(shp[i], sizeof shp[i], "%s/%s", out, shn[i]);
@@ -687,7 +819,17 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
     daybake_frame_record rec;
     memset(&rec, 0, sizeof rec);
     if (sc->output.images[0] && (s = merge_image(c, out, f, &info, geo, &rec, err)) != DAYBAKE_OK) break;
-    if (lm) {
+    if (nsinks > 0 && by_rows) {
+      daybake_frame fr = {info, c->width, c->height, c->channels, NULL};
+      rows_out ro = {sinks, nsinks, 0, &fr};
+      for (int t = 0; s == DAYBAKE_OK && t < c->tiles; t++) {
+        const part *p = part_of(c, t, f);
+        char rel[DAYBAKE_PATH_MAX];
+        snprintf(rel, sizeof rel, p->staged, f);
+        s = stream_strip(p, rel, rows_take, &ro, DB_PIXEL_FLOAT, c->channels, err);
+      }
+      if (s != DAYBAKE_OK) break;
+    } else if (lm) {
       if ((s = staged_lightmap(c, f, lm, err)) != DAYBAKE_OK) break;
       daybake_frame fr = {info, c->width, c->height, c->channels, lm};
       for (int k = 0; s == DAYBAKE_OK && k < nsinks; k++) {
@@ -792,6 +934,11 @@ daybake_status daybake_merge(const daybake_scene *scene, const char *dir, const 
     if (vs != DAYBAKE_OK) s = db_fail_prefix(err, vs, "the merged manifest does not verify: ");
   }
   if (s == DAYBAKE_OK && opt.remove_staging) remove_staging(&c);
+  struct rusage ru;
+  if (s == DAYBAKE_OK && getrusage(RUSAGE_SELF, &ru) == 0) {
+    res->peak_bytes = (long long)ru.ru_maxrss * 1024;
+    notice(&c, "merge: peak memory %.1f MiB (the process's maximum resident set)", ru.ru_maxrss / 1024.0);
+  }
   free(frames);
   scene_geo_free(&geo);
   free_ctx(&c);
