@@ -102,6 +102,10 @@ typedef struct daybake_bake_options {
                                          and its sun-hours sums, listed in the manifest under
                                          "staging" (the outputs under "deferred"). A scene with
                                          none of those outputs stages nothing. */
+  const char *overview;               /* a tile part: the whole map's overview made by `daybake
+                                         plan` (DIR/overview.bin, `--overview`), read instead of
+                                         the whole map; refused when it was made from another map
+                                         or terrain settings. NULL: the part makes its own. */
 } daybake_bake_options;
 
 void daybake_bake_options_default(daybake_bake_options *opt);

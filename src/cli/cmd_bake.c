@@ -59,7 +59,8 @@ static void on_notice(void *user, const char *text) {
 
 static void bake_usage(FILE *f) {
   fputs("usage: daybake bake [PRESET.ini] [--set section.key=value]... [--out DIR] [--frames A:B]\n"
-        "                    [--tile I/N] [--stage] [--threads N] [--max-image-samples N] [--max-frames N] [--quiet]\n"
+        "                    [--tile I/N [--overview FILE]] [--stage] [--threads N] [--max-image-samples N]\n"
+        "                    [--max-frames N] [--quiet]\n"
         "       daybake bake --keys\n"
         "\n"
         "Bakes a day of lightmaps. Without a preset, bakes the built-in default scene\n"
@@ -72,6 +73,8 @@ static void bake_usage(FILE *f) {
         "  --tile I/N               bake tile I of N (0 <= I < N): rows floor(I*H/N) up to\n"
         "                           floor((I+1)*H/N) of the H-row map, full width, as a part\n"
         "                           for daybake merge (manifest_tIIII-of-NNNN[_AAAA-BBBB].json)\n"
+        "  --overview FILE          with --tile: the whole map's overview `daybake plan` made\n"
+        "                           (DIR/overview.bin), instead of reading the whole map\n"
         "  --stage                  a part for `daybake merge`: keep float32 lightmaps in staging/\n"
         "                           instead of writing the video, texture arrays and sun hours\n"
         "  --threads N              worker threads (default: all cores)\n"
@@ -114,7 +117,7 @@ static int exit_code(daybake_status s) {
 }
 
 int cmd_bake(int argc, char **argv) {
-  const char *preset = NULL, *out = NULL;
+  const char *preset = NULL, *out = NULL, *overview = NULL;
   int first = -1, last = -1, threads = 0, quiet = 0, max_frames = 0, tile_i = 0, tile_n = 0, stage = 0;
   double max_samples = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
@@ -133,11 +136,12 @@ int cmd_bake(int argc, char **argv) {
       if (bad) { cli_error("bake: %s: '%s' is not a positive count", a, val ? val : ""); free(sets); return 2; }
       i++;
     } else if (!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--frames") || !strcmp(a, "--threads") ||
-               !strcmp(a, "--tile")) {
+               !strcmp(a, "--tile") || !strcmp(a, "--overview")) {
       if (!val) { cli_error("bake: %s needs a value", a); free(sets); return 2; }
       i++;
       if (!strcmp(a, "--set")) sets[nsets++] = val;
       else if (!strcmp(a, "--out")) out = val;
+      else if (!strcmp(a, "--overview")) overview = val;
       else if (!strcmp(a, "--tile")) {
         char extra;
         if (sscanf(val, "%d/%d%c", &tile_i, &tile_n, &extra) != 2 || tile_n < 1 || tile_i < 0 || tile_i >= tile_n) {
@@ -190,6 +194,7 @@ int cmd_bake(int argc, char **argv) {
   opt.tile_count = tile_n;
   opt.out_dir = out;
   opt.stage = stage;
+  opt.overview = overview;
   opt.cancel = &bake_cancel;
   opt.progress = on_progress;
   opt.notice = on_notice;

@@ -23,6 +23,7 @@
 #include "scene/bake_internal.h"
 #include "scene/frame_internal.h"
 #include "scene/pipeline.h"
+#include "scene/bake_split.h"
 #include "scene/sun_hours.h"
 
 #define EARTH_RADIUS_M 6371008.8
@@ -279,6 +280,7 @@ typedef struct bake_state {
   int nnamed;
   tile_part tile;                  /* count 0: the whole map */
   int stage;                       /* a part for a merge (a tile, or --stage): see scene.h */
+  const terrain_overview *shared_ov; /* a part of a bake that split itself: its overview */
   int staged;                      /* the part writes the staging lightmaps */
   char staging_sunh[DAYBAKE_PATH_MAX * 2 + 64];  /* the staged sun-hours sums, or "" */
   char staging_sunh_rel[DAYBAKE_PATH_MAX];
@@ -635,8 +637,8 @@ static daybake_status open_frame_context(const daybake_scene *scene_in, bake_sta
   fo.max_frames = st->opt.max_frames;
   fo.notice = st->opt.notice;
   fo.user = st->opt.user;
-  daybake_status s = frame_context_create_part(scene_in, &fo, st->opt.tile_index, st->opt.tile_count, st->threads,
-                                               &st->fc, err);
+  frame_part part = {st->opt.tile_index, st->opt.tile_count, st->threads, st->opt.overview, st->shared_ov};
+  daybake_status s = frame_context_create_part(scene_in, &fo, &part, &st->fc, err);
   if (s != DAYBAKE_OK) return s;
   st->tile = st->fc->tile;
   st->sc = st->fc->sc;
@@ -812,6 +814,13 @@ static void abort_output(bake_state *st, daybake_error *err) {
 
 daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
                             daybake_bake_result *result, daybake_error *err) {
+  /* A whole-map bake under terrain.memory_budget may split itself into tiles (bake_split.c). */
+  if (bake_split_wanted(scene_in, opt_in)) return bake_split(scene_in, opt_in, result, err);
+  return bake_one(scene_in, opt_in, NULL, result, err);
+}
+
+daybake_status bake_one(const daybake_scene *scene_in, const daybake_bake_options *opt_in,
+                        const terrain_overview *shared_ov, daybake_bake_result *result, daybake_error *err) {
   if (result) memset(result, 0, sizeof *result);
   daybake_status s;
   double t_call = now_s();
@@ -819,6 +828,7 @@ daybake_status daybake_bake(const daybake_scene *scene_in, const daybake_bake_op
   bake_state st;
   memset(&st, 0, sizeof st);
   st.lock_fd = -1;
+  st.shared_ov = shared_ov;
   if (opt_in) st.opt = *opt_in; else daybake_bake_options_default(&st.opt);
   if (st.opt.threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", st.opt.threads);
 #ifdef _OPENMP

@@ -73,32 +73,45 @@ static daybake_status make_tracer(daybake_frame_context *c, const daybake_frame_
   return s;
 }
 
-/* A tile part's window: the rows its frames' halo needs, checked against terrain.memory_budget
- * (heightmap, tracer and frame buffers as the pipeline will plan them) before it is loaded. */
-static daybake_status tile_window(daybake_frame_context *c, const daybake_frame_options *opt, int bake_threads,
-                                  daybake_error *err) {
-  const daybake_scene *sc = c->sc;
+/* The memory a bake plans for a window of `rows` rows (the strip `strip_rows` of them) of the
+ * map: heightmap, tracer, frame buffers as the pipeline will plan them with `bake_threads`, the
+ * sky-view factor and, for a tile part, the overview. */
+static double planned_mib(const daybake_frame_context *c, int bake_threads, int W, int rows, int strip_rows, int part,
+                          int *in_flight_out) {
   const scene_models *m = &c->models;
   daybake_trace_options to;
-  scene_trace_options(sc, m, &to);
-  int worst, worst_rows;
-  daybake_status s = tile_window_rows(sc, &c->ov, &c->tile, m->soft, c->frames, c->first, c->last, &c->w0, &c->w1,
-                                      &worst, &worst_rows, err);
-  if (s != DAYBAKE_OK) return s;
-  int rows = c->w1 - c->w0, W = c->ov.width, workers, tthreads, in_flight;
+  scene_trace_options(c->sc, m, &to);
+  int workers, tthreads, in_flight;
   size_t n = (size_t)W * (size_t)rows;
   bake_pipeline_plan(bake_threads, c->last - c->first + 1, n * (size_t)m->channels * sizeof(float), &workers, &tthreads,
                      &in_flight);
   double bytes = (double)daybake_heightmap_bytes(W, rows) + (double)daybake_tracer_bytes(to.method, W, rows, &to) +
-                 (double)terrain_overview_bytes(&c->ov) + (double)n * sizeof(float) * m->channels * in_flight +
+                 (part ? (double)terrain_overview_bytes(&c->ov) : 0.0) + (double)n * sizeof(float) * m->channels * in_flight +
                  (double)n * sizeof(float) * workers * (m->channels == 3 ? 2 : 1) +
                  /* the outputs' converted copies of the strip, one per frame in flight */
-                 (double)W * c->tile.rows * sizeof(float) * m->channels * in_flight;
-  double mib = bytes / 1048576.0;
+                 (double)W * strip_rows * sizeof(float) * m->channels * in_flight +
+                 (m->sky_svf ? (double)n * sizeof(float) : 0.0);
+  if (in_flight_out) *in_flight_out = in_flight;
+  return bytes / 1048576.0;
+}
+
+/* A tile part's window: the rows its frames' halo needs, checked against terrain.memory_budget
+ * (heightmap, tracer and frame buffers as the pipeline will plan them) before it is loaded. */
+static daybake_status tile_window(daybake_frame_context *c, const daybake_frame_options *opt, int bake_threads,
+                                  const char *overview_from, daybake_error *err) {
+  const daybake_scene *sc = c->sc;
+  const scene_models *m = &c->models;
+  int worst, worst_rows;
+  daybake_status s = tile_window_rows(sc, &c->ov, &c->tile, m->soft, c->frames, c->first, c->last, &c->w0, &c->w1,
+                                      &worst, &worst_rows, err);
+  if (s != DAYBAKE_OK) return s;
+  int rows = c->w1 - c->w0, W = c->ov.width, in_flight;
+  double mib = planned_mib(c, bake_threads, W, rows, c->tile.rows, 1, &in_flight);
   notice(opt, "tile %d/%d: rows %d..%d of %d; window rows %d..%d (halo %d north, %d south%s%s); terrain %s; "
-         "planned memory %.1f MiB", c->tile.index, c->tile.count, c->tile.row0, c->tile.row0 + c->tile.rows - 1,
-         c->ov.height, c->w0, c->w1 - 1, c->tile.row0 - c->w0, c->w1 - c->tile.row0 - c->tile.rows,
-         worst >= 0 ? ", widest for frame " : "", worst >= 0 ? c->frames[worst].utc_text : "", c->ov.reader, mib);
+         "overview %s; planned memory %.1f MiB", c->tile.index, c->tile.count, c->tile.row0,
+         c->tile.row0 + c->tile.rows - 1, c->ov.height, c->w0, c->w1 - 1, c->tile.row0 - c->w0,
+         c->w1 - c->tile.row0 - c->tile.rows, worst >= 0 ? ", widest for frame " : "",
+         worst >= 0 ? c->frames[worst].utc_text : "", c->ov.reader, overview_from, mib);
   if (sc->terrain.memory_budget > 0 && mib > sc->terrain.memory_budget)
     return db_fail(err, DAYBAKE_E_INVALID,
                    "terrain.memory_budget: tile %d/%d needs rows %d..%d (%d rows of %d samples%s%s, %d frames in flight), "
@@ -111,8 +124,10 @@ static daybake_status tile_window(daybake_frame_context *c, const daybake_frame_
   return DAYBAKE_OK;
 }
 
-static daybake_status context_init(daybake_frame_context *c, const daybake_scene *scene, const daybake_frame_options *opt,
-                                   int tile_index, int tile_count, int bake_threads, daybake_error *err) {
+/* What every context needs before its terrain: the scene checked, its georeferencing, the sun
+ * frames and the range. */
+static daybake_status context_head(daybake_frame_context *c, const daybake_scene *scene, const daybake_frame_options *opt,
+                                   daybake_error *err) {
   daybake_status s = daybake_scene_validate(scene, err);
   if (s != DAYBAKE_OK) return s;
   if (opt->threads < 0) return db_fail(err, DAYBAKE_E_INVALID, "--threads: %d is not a thread count", opt->threads);
@@ -129,12 +144,25 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
   if (c->first < 0 || c->last < c->first || c->last >= c->nframes)
     return db_fail(err, DAYBAKE_E_INVALID, "--frames %d:%d: the day has frames 0:%d", opt->first_frame,
                    opt->last_frame, c->nframes - 1);
+  return DAYBAKE_OK;
+}
 
+static daybake_status context_init(daybake_frame_context *c, const daybake_scene *scene, const daybake_frame_options *opt,
+                                   const frame_part *part, daybake_error *err) {
+  daybake_status s = context_head(c, scene, opt, err);
+  if (s != DAYBAKE_OK) return s;
+  int tile_index = part ? part->tile_index : 0, tile_count = part ? part->tile_count : 0;
+  const char *ov_file = part && part->overview_file && *part->overview_file ? part->overview_file : NULL;
+  const terrain_overview *shared = part ? part->overview : NULL;
+  char overview_from[DAYBAKE_PATH_MAX + 32];
+  snprintf(overview_from, sizeof overview_from, "%s%s", shared ? "shared by the bake" : ov_file ? "from " : "made in one pass",
+           shared ? "" : ov_file ? ov_file : "");
   if (tile_count > 1) {
-    /* A tile part reads the whole map once, streamed, for its overview; then only its window. */
+    /* A tile part reads the whole map once, streamed, for its overview (unless the plan or the
+     * bake that split itself made it); then only its window. */
     tile_part probe = {.index = tile_index, .count = tile_count};
     if ((s = tile_check_scene(c->sc, &probe, err)) != DAYBAKE_OK ||
-        (s = tile_overview(c->sc, &c->src, &c->ov, &c->whole, err)) != DAYBAKE_OK ||
+        (s = tile_overview(c->sc, ov_file, shared, &c->src, &c->ov, &c->whole, err)) != DAYBAKE_OK ||
         (s = tile_part_init(tile_index, tile_count, c->whole.width, c->whole.height, &c->tile, err)) != DAYBAKE_OK)
       return s;
   } else {
@@ -150,7 +178,7 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
   notice(opt, "atmosphere %s: %s", m->atmosphere ? "on" : "off", m->atmosphere_why);
   notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
   if (!(c->models_json = scene_models_json(m))) return db_fail(err, DAYBAKE_E_NOMEM, "models: out of memory");
-  if (c->tile.count && (s = tile_window(c, opt, bake_threads, err)) != DAYBAKE_OK) return s;
+  if (c->tile.count && (s = tile_window(c, opt, part->bake_threads, overview_from, err)) != DAYBAKE_OK) return s;
   if ((s = make_tracer(c, opt, err)) != DAYBAKE_OK) return s;
 
   if (m->sky_svf) {
@@ -165,7 +193,7 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
 
 daybake_status daybake_frame_context_create(const daybake_scene *scene, const daybake_frame_options *opt_in,
                                             daybake_frame_context **out, daybake_error *err) {
-  return frame_context_create_part(scene, opt_in, 0, 0, opt_in ? opt_in->threads : 0, out, err);
+  return frame_context_create_part(scene, opt_in, NULL, out, err);
 }
 
 const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx) {
@@ -173,14 +201,13 @@ const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx) {
 }
 
 daybake_status frame_context_create_part(const daybake_scene *scene, const daybake_frame_options *opt_in,
-                                         int tile_index, int tile_count, int bake_threads,
-                                         daybake_frame_context **out, daybake_error *err) {
+                                         const frame_part *part, daybake_frame_context **out, daybake_error *err) {
   *out = NULL;
   daybake_frame_options opt;
   if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
   daybake_frame_context *c = db_calloc(1, sizeof *c, err);
   if (!c) return DAYBAKE_E_NOMEM;
-  daybake_status s = context_init(c, scene, &opt, tile_index, tile_count, bake_threads, err);
+  daybake_status s = context_init(c, scene, &opt, part, err);
   if (s != DAYBAKE_OK) { daybake_frame_context_free(c); return s; }
   *out = c;
   return DAYBAKE_OK;
@@ -272,5 +299,85 @@ daybake_status daybake_frame_render(const daybake_frame_context *ctx, const dayb
   free(own_vis);
   free(own_slope);
   if (stats && s == DAYBAKE_OK) *stats = st;
+  return s;
+}
+
+daybake_status frame_plan_tiles(const daybake_scene *scene, const daybake_frame_options *opt_in, int bake_threads,
+                                frame_tile_plan *out, daybake_error *err) {
+  memset(out, 0, sizeof *out);
+  out->tiles = 1;
+  out->part_index = -1;
+  daybake_frame_options opt;
+  if (opt_in) opt = *opt_in; else daybake_frame_options_default(&opt);
+  daybake_frame_context *c = db_calloc(1, sizeof *c, err);
+  if (!c) return DAYBAKE_E_NOMEM;
+  daybake_status s = context_head(c, scene, &opt, err);
+  /* The overview gives the whole map's size and relief (the models) in one streamed pass, and the
+   * block maxima the parts' halos are planned from. */
+  if (s == DAYBAKE_OK) {
+    scene_terrain_options(c->sc, &c->src.opt);
+    c->src.path = c->sc->terrain.heightmap;
+    c->src.size = c->sc->terrain.size;
+    c->src.seed = c->sc->terrain.seed;
+    s = terrain_overview_build(&c->src, &c->ov, err);
+    if (s != DAYBAKE_OK) s = db_fail_prefix(err, s, c->src.path[0] ? "terrain.heightmap: " : "terrain (generated): ");
+  }
+  float *rowmax = NULL, *rowmin = NULL;
+  if (s == DAYBAKE_OK) {
+    daybake_heightmap *w = &c->whole;
+    memset(w, 0, sizeof *w);
+    w->width = c->ov.width;
+    w->height = c->ov.height;
+    w->dx = c->ov.dx;
+    w->dy = c->ov.dy;
+    w->base = c->ov.base;
+    w->hmax = c->ov.hmax;
+    w->holes = c->ov.missing;
+    scene_decide_models(c->sc, w, c->frames, c->nframes, &c->models);
+    out->width = c->ov.width;
+    out->height = c->ov.height;
+    out->nframes = c->nframes;
+    out->whole_mib = planned_mib(c, bake_threads, c->ov.width, c->ov.height, c->ov.height, 0, NULL);
+    double budget = c->sc->terrain.memory_budget;
+    if (budget > 0 && out->whole_mib > budget) s = tile_block_rows(&c->ov, &rowmax, &rowmin, err);
+    if (s == DAYBAKE_OK && budget > 0 && out->whole_mib > budget) {
+      int H = c->ov.height, found = 0;
+      int n = (int)(out->whole_mib / budget);
+      if (n < 2) n = 2;
+      /* Consecutive counts first, then 1.25 times larger steps, up to one row a tile. */
+      for (int step = 0; n <= H && !found; step++) {
+        double worst = 0;
+        int worst_i = 0, worst_rows = 0;
+        for (int i = 0; i < n; i++) {
+          tile_part tp;
+          if ((s = tile_part_init(i, n, c->ov.width, H, &tp, err)) != DAYBAKE_OK) break;
+          int w0, w1, wf, wr;
+          tile_window_rows_of(c->sc, &c->ov, rowmax, rowmin, &tp, c->models.soft, c->frames, c->first, c->last, &w0,
+                              &w1, &wf, &wr);
+          double mib = planned_mib(c, bake_threads, c->ov.width, w1 - w0, tp.rows, 1, NULL);
+          if (mib > worst) { worst = mib; worst_i = i; worst_rows = w1 - w0; }
+          if (mib > budget) break;
+        }
+        if (s != DAYBAKE_OK) break;
+        out->part_mib = worst;
+        out->part_index = worst_i;
+        out->part_rows = worst_rows;
+        if (worst <= budget) { found = 1; out->tiles = n; break; }
+        if (n == H) break;
+        int next = step < 16 ? n + 1 : n + n / 4;
+        n = next > H ? H : next;
+      }
+      if (s == DAYBAKE_OK && !found)
+        s = db_fail(err, DAYBAKE_E_INVALID,
+                    "terrain.memory_budget: the whole %d x %d map plans %.1f MiB, and no split into row strips fits "
+                    "the budget of %.1f MiB (the last tried, %d tiles, plans %.1f MiB for tile %d: its halo needs %d "
+                    "rows); raise terrain.memory_budget or use fewer --threads",
+                    c->ov.width, H, out->whole_mib, budget, n, out->part_mib, out->part_index, out->part_rows);
+    }
+  }
+  free(rowmax);
+  free(rowmin);
+  if (s == DAYBAKE_OK) { out->ov = c->ov; memset(&c->ov, 0, sizeof c->ov); }
+  daybake_frame_context_free(c);
   return s;
 }

@@ -28,12 +28,33 @@ struct daybake_frame_context {
   int w0, w1;
 };
 
-/* daybake_frame_context_create for tile part tile_index of tile_count (0 or 1: the whole map):
- * the part's window is sized for the frames first..last of the options, with the frame buffers
- * of `bake_threads` threads (bake_pipeline_plan) counted against terrain.memory_budget. */
+/* What makes a context a tile part: part tile_index of tile_count (0 or 1: the whole map), its
+ * window sized for the frames first..last of the options, with the frame buffers of
+ * `bake_threads` threads (bake_pipeline_plan) counted against terrain.memory_budget; its overview
+ * a copy of `overview` when not NULL, else read from `overview_file` (the plan's, checked against
+ * the map) when not NULL or "", else made from the map. */
+typedef struct frame_part {
+  int tile_index, tile_count, bake_threads;
+  const char *overview_file;
+  const terrain_overview *overview;
+} frame_part;
+/* daybake_frame_context_create for a part (NULL: the whole map). */
 daybake_status frame_context_create_part(const daybake_scene *scene, const daybake_frame_options *opt,
-                                         int tile_index, int tile_count, int bake_threads,
-                                         daybake_frame_context **out, daybake_error *err);
+                                         const frame_part *part, daybake_frame_context **out, daybake_error *err);
+
+/* How a bake of frames first..last (opt) with `bake_threads` threads fits terrain.memory_budget:
+ * the whole map's planned memory and, when that is more than the budget, the fewest tiles (tried
+ * from the ratio up) whose every part's plan fits, with the overview they share. */
+typedef struct frame_tile_plan {
+  int tiles;                    /* 1: the whole map fits (or there is no budget) */
+  int width, height;            /* the map */
+  int nframes;                  /* the day's frames */
+  double whole_mib, part_mib;   /* the whole map's plan; the largest part's (tiles > 1) */
+  int part_index, part_rows;    /* that part and its window's rows */
+  terrain_overview ov;          /* the whole map's (free with terrain_overview_free) */
+} frame_tile_plan;
+daybake_status frame_plan_tiles(const daybake_scene *scene, const daybake_frame_options *opt, int bake_threads,
+                                frame_tile_plan *out, daybake_error *err);
 
 /* The whole map's figures: the heightmap itself, or for a tile part `whole` (no samples). */
 const daybake_heightmap *frame_context_map(const daybake_frame_context *ctx);

@@ -11,10 +11,13 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <omp.h>
+
 #include "core/internal.h"
 #include "daybake/plan.h"
 #include "manifest/json_reader.h"
 #include "scene/bake_internal.h"
+#include "scene/frame_internal.h"
 #include "scene/plan_internal.h"
 #include "scene/tile.h"
 
@@ -22,6 +25,8 @@ struct daybake_plan {
   char dir[DAYBAKE_PATH_MAX];
   int njobs;
   char *json, *commands, *merge;
+  terrain_overview ov;          /* tiles > 1: the whole map's, written as DIR/overview.bin */
+  char *identity;               /* what it was made from (tile_overview_identity) */
 };
 
 /* One shell word: single-quoted unless it is plainly safe, ' written as '\''. */
@@ -54,8 +59,8 @@ typedef struct plan_job { int index, tile, first, last; char out[DAYBAKE_PATH_MA
 
 static void job_argv(const daybake_plan_options *o, const char *preset_abs, const char *dir, int tiles,
                      const plan_job *j, db_buf *json, db_buf *line, const char *cwd) {
-  const char *words[64 + 16];
-  char frames[32], tile[32], maxf[32], threads[32];
+  const char *words[64 + 18];
+  char frames[32], tile[32], maxf[32], threads[32], overview[DAYBAKE_PATH_MAX + 32];
   int n = 0;
   words[n++] = o->program && *o->program ? o->program : "daybake";
   if (!j) {
@@ -72,6 +77,9 @@ static void job_argv(const daybake_plan_options *o, const char *preset_abs, cons
       snprintf(tile, sizeof tile, "%d/%d", j->tile, tiles);
       words[n++] = "--tile";
       words[n++] = tile;
+      snprintf(overview, sizeof overview, "%s/" TILE_OVERVIEW_FILE, dir);
+      words[n++] = "--overview";
+      words[n++] = overview;
     }
     if (o->max_frames > 0) {
       snprintf(maxf, sizeof maxf, "%d", o->max_frames);
@@ -128,11 +136,41 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
   free(frames);
   scene_geo_free(&geo);
   if (s == DAYBAKE_OK && nframes < 1) s = db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames");
+  /* Without --tiles: terrain.tile rows a tile, else the fewest tiles terrain.memory_budget allows
+   * (as a bake that splits itself plans them, for --threads or this node's cores). */
+  terrain_overview ov = {0};
+  if (s == DAYBAKE_OK && o->tiles == 0 && eff->terrain.tile > 0 && rows > 0)
+    tiles = (int)(((long long)rows + eff->terrain.tile - 1) / eff->terrain.tile);
+  else if (s == DAYBAKE_OK && o->tiles == 0 && eff->terrain.memory_budget > 0) {
+    daybake_frame_options fo;
+    daybake_frame_options_default(&fo);
+    fo.threads = o->threads > 0 ? o->threads : omp_get_max_threads();
+    fo.max_frames = o->max_frames;
+    frame_tile_plan tp;
+    s = frame_plan_tiles(scene, &fo, fo.threads, &tp, err);
+    if (s == DAYBAKE_OK) { tiles = tp.tiles; if (tiles > 1) ov = tp.ov; else terrain_overview_free(&tp.ov); }
+  }
   if (s == DAYBAKE_OK && rows > 0 && tiles > rows)
     s = db_fail(err, DAYBAKE_E_INVALID, "plan: --tiles %d: the map has only %d rows", tiles, rows);
   if (s == DAYBAKE_OK && tiles > 1) { /* what every tile job would refuse */
     tile_part tp = {0, tiles, 0, 1, 1, rows};
     s = tile_check_scene(eff, &tp, err);
+  }
+  /* The overview every tile job shares, made here once (the jobs would each read the whole map
+   * for it), with the identity of the map and keys it was made from. */
+  char *identity = NULL;
+  if (s == DAYBAKE_OK && tiles > 1) {
+    terrain_source src;
+    daybake_heightmap stats;
+    if (ov.bmax) {
+      terrain_overview made = ov;
+      memset(&ov, 0, sizeof ov);
+      s = tile_overview(eff, NULL, &made, &src, &ov, &stats, err);
+      terrain_overview_free(&made);
+    } else {
+      s = tile_overview(eff, NULL, NULL, &src, &ov, &stats, err);
+    }
+    if (s == DAYBAKE_OK) s = tile_overview_identity(&src, &identity, err);
   }
   int per = o->frames_per_job, ranges = o->ranges > 0 ? o->ranges : 1;
   if (s == DAYBAKE_OK && per > 0) ranges = (nframes + per - 1) / per;
@@ -146,7 +184,7 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
     s = absolute(dir, sizeof dir, cwd, d, err);
   }
   free(eff);
-  if (s != DAYBAKE_OK) return s;
+  if (s != DAYBAKE_OK) { terrain_overview_free(&ov); free(identity); return s; }
 
   char preset_abs[DAYBAKE_PATH_MAX] = "";
   if (o->preset) {
@@ -154,9 +192,13 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
     if (r) snprintf(preset_abs, sizeof preset_abs, "%s", r);
     else s = absolute(preset_abs, sizeof preset_abs, cwd, o->preset, err);
     free(r);
-    if (s != DAYBAKE_OK) return s;
+    if (s != DAYBAKE_OK) { terrain_overview_free(&ov); free(identity); return s; }
   }
-  if (o->nsets > 64) return db_fail(err, DAYBAKE_E_INVALID, "plan: more than 64 --set overrides");
+  if (o->nsets > 64) {
+    terrain_overview_free(&ov);
+    free(identity);
+    return db_fail(err, DAYBAKE_E_INVALID, "plan: more than 64 --set overrides");
+  }
 
   db_buf j = {0}, lines = {0}, merge = {0}, mj = {0};
   db_buf_printf(&j, "{\n  \"plan_version\": 1,\n  \"daybake_version\": ");
@@ -172,7 +214,15 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
   db_buf_json_string(&j, cwd);
   db_buf_puts(&j, ",\n  \"dir\": ");
   db_buf_json_string(&j, dir);
-  db_buf_printf(&j, ",\n  \"day_frames\": %d,\n  \"tiles\": %d,\n  \"ranges\": %d,\n  \"jobs\": [\n", nframes, tiles, ranges);
+  db_buf_printf(&j, ",\n  \"day_frames\": %d,\n  \"tiles\": %d,\n  \"ranges\": %d,\n  \"overview\": ", nframes, tiles, ranges);
+  if (tiles > 1) {
+    char ovpath[DAYBAKE_PATH_MAX + 32];
+    snprintf(ovpath, sizeof ovpath, "%s/" TILE_OVERVIEW_FILE, dir);
+    db_buf_json_string(&j, ovpath);
+  } else {
+    db_buf_puts(&j, "\"\"");
+  }
+  db_buf_puts(&j, ",\n  \"jobs\": [\n");
   int njobs = 0;
   for (int r = 0; r < ranges; r++) {
     int first = per > 0 ? r * per : (int)((long long)r * nframes / ranges);
@@ -206,8 +256,12 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
   db_buf_free(&mj);
   if (!p) {
     db_buf_free(&j); db_buf_free(&lines); db_buf_free(&merge);
+    terrain_overview_free(&ov);
+    free(identity);
     return db_fail(err, DAYBAKE_E_NOMEM, "plan: out of memory");
   }
+  p->ov = ov;
+  p->identity = identity;
   snprintf(p->dir, sizeof p->dir, "%s", dir);
   p->njobs = njobs;
   p->json = j.data;
@@ -226,6 +280,9 @@ const char *daybake_plan_dir(const daybake_plan *p) { return p->dir; }
 daybake_status daybake_plan_write(const daybake_plan *p, const char *json_copy, daybake_error *err) {
   char path[DAYBAKE_PATH_MAX + 32];
   daybake_status s = db_mkdir_p(p->dir, err);
+  /* the overview first: no job line names a file that is not there */
+  snprintf(path, sizeof path, "%s/" TILE_OVERVIEW_FILE, p->dir);
+  if (s == DAYBAKE_OK && p->ov.bmax) s = tile_overview_save(path, &p->ov, p->identity, err);
   snprintf(path, sizeof path, "%s/plan.json", p->dir);
   if (s == DAYBAKE_OK) s = db_write_file_atomic(path, p->json, strlen(p->json), err);
   snprintf(path, sizeof path, "%s/jobs.txt", p->dir);
@@ -242,6 +299,8 @@ void daybake_plan_free(daybake_plan *p) {
   free(p->json);
   free(p->commands);
   free(p->merge);
+  terrain_overview_free(&p->ov);
+  free(p->identity);
   free(p);
 }
 

@@ -87,14 +87,25 @@ char *tile_staging_json(const tile_part *t, int channels, int first, int last, i
   return b.data;
 }
 
-daybake_status tile_overview(const daybake_scene *sc, terrain_source *src, terrain_overview *ov, daybake_heightmap *stats,
-                             daybake_error *err) {
+daybake_status tile_overview(const daybake_scene *sc, const char *file, const terrain_overview *shared,
+                             terrain_source *src, terrain_overview *ov, daybake_heightmap *stats, daybake_error *err) {
   memset(src, 0, sizeof *src);
   scene_terrain_options(sc, &src->opt);
   src->path = sc->terrain.heightmap;
   src->size = sc->terrain.size;
   src->seed = sc->terrain.seed;
-  daybake_status s = terrain_overview_build(src, ov, err);
+  daybake_status s;
+  if (shared) {
+    s = tile_overview_copy(shared, ov, err);
+  } else if (file && *file) {
+    char *id = NULL;
+    s = tile_overview_identity(src, &id, err);
+    if (s == DAYBAKE_OK) s = tile_overview_load(file, id, ov, err);
+    free(id);
+    if (s != DAYBAKE_OK) return s;
+  } else {
+    s = terrain_overview_build(src, ov, err);
+  }
   if (s != DAYBAKE_OK) return db_fail_prefix(err, s, src->path[0] ? "terrain.heightmap: " : "terrain (generated): ");
   if (ov->missing && !sc->terrain.nodata_hole) {
     s = db_fail(err, DAYBAKE_E_INVALID,
@@ -145,20 +156,41 @@ static int frame_halo(const terrain_overview *ov, const tile_part *t, const floa
   return need;
 }
 
+daybake_status tile_block_rows(const terrain_overview *ov, float **rowmax, float **rowmin, daybake_error *err) {
+  *rowmax = db_alloc((size_t)ov->nbz, sizeof(float), err);
+  *rowmin = *rowmax ? db_alloc((size_t)ov->nbz, sizeof(float), err) : NULL;
+  if (!*rowmin) { free(*rowmax); *rowmax = NULL; return DAYBAKE_E_NOMEM; }
+  for (int bz = 0; bz < ov->nbz; bz++) {
+    (*rowmax)[bz] = -INFINITY;
+    (*rowmin)[bz] = INFINITY;
+    for (int bx = 0; bx < ov->nbx; bx++) {
+      size_t k = (size_t)bz * (size_t)ov->nbx + (size_t)bx;
+      if (ov->bmax[k] > (*rowmax)[bz]) (*rowmax)[bz] = ov->bmax[k];
+      if (ov->bmin[k] < (*rowmin)[bz]) (*rowmin)[bz] = ov->bmin[k];
+    }
+  }
+  return DAYBAKE_OK;
+}
+
 daybake_status tile_window_rows(const daybake_scene *sc, const terrain_overview *ov, const tile_part *t, int soft,
                                 const daybake_sun_frame *frames, int first, int last, int *w0, int *w1,
                                 int *worst_frame, int *worst_rows, daybake_error *err) {
-  float *rowmax = db_alloc((size_t)ov->nbz, sizeof(float), err);
-  if (!rowmax) return DAYBAKE_E_NOMEM;
+  float *rowmax, *rowmin;
+  daybake_status s = tile_block_rows(ov, &rowmax, &rowmin, err);
+  if (s != DAYBAKE_OK) return s;
+  tile_window_rows_of(sc, ov, rowmax, rowmin, t, soft, frames, first, last, w0, w1, worst_frame, worst_rows);
+  free(rowmax);
+  free(rowmin);
+  return DAYBAKE_OK;
+}
+
+void tile_window_rows_of(const daybake_scene *sc, const terrain_overview *ov, const float *rowmax, const float *rowmin,
+                         const tile_part *t, int soft, const daybake_sun_frame *frames, int first, int last, int *w0,
+                         int *w1, int *worst_frame, int *worst_rows) {
   float strip_min = INFINITY;
   for (int bz = 0; bz < ov->nbz; bz++) {
-    rowmax[bz] = -INFINITY;
     int b0 = bz * ov->block, b1 = b0 + ov->block;
-    for (int bx = 0; bx < ov->nbx; bx++) {
-      size_t k = (size_t)bz * (size_t)ov->nbx + (size_t)bx;
-      if (ov->bmax[k] > rowmax[bz]) rowmax[bz] = ov->bmax[k];
-      if (b1 > t->row0 && b0 < t->row0 + t->rows && ov->bmin[k] < strip_min) strip_min = ov->bmin[k];
-    }
+    if (b1 > t->row0 && b0 < t->row0 + t->rows && rowmin[bz] < strip_min) strip_min = rowmin[bz];
   }
   /* Slope and Horn normals read one row beyond the strip; two on each side is the least. */
   int north = 2, south = 2;
@@ -182,10 +214,8 @@ daybake_status tile_window_rows(const daybake_scene *sc, const terrain_overview 
     if (s > south) south = s;
     if (n + s > *worst_rows) { *worst_rows = n + s; *worst_frame = f; }
   }
-  free(rowmax);
   *w0 = t->row0 - north > 0 ? t->row0 - north : 0;
   *w1 = t->row0 + t->rows + south < ov->height ? t->row0 + t->rows + south : ov->height;
-  return DAYBAKE_OK;
 }
 
 void tile_notice_peak(const daybake_bake_options *opt, const tile_part *t) {

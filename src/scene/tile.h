@@ -38,10 +38,23 @@ void tile_json(char *dst, size_t size, const tile_part *t);
 char *tile_deferred_json(const daybake_scene *sc, int *failed);
 char *tile_staging_json(const tile_part *t, int channels, int first, int last, int *failed);
 
-/* The whole map's overview (one streamed pass) and its figures as a heightmap without samples
- * (for the models and the manifest); a map with holes to fill is refused (terrain.nodata_hole). */
-daybake_status tile_overview(const daybake_scene *sc, terrain_source *src, terrain_overview *ov, daybake_heightmap *stats,
-                             daybake_error *err);
+/* The whole map's overview and its figures as a heightmap without samples (for the models and
+ * the manifest); a map with holes to fill is refused (terrain.nodata_hole). The overview is a copy
+ * of `shared` when given, else read from `file` (the plan's, checked against the map) when given,
+ * else made in one streamed pass over the map. */
+daybake_status tile_overview(const daybake_scene *sc, const char *file, const terrain_overview *shared,
+                             terrain_source *src, terrain_overview *ov, daybake_heightmap *stats, daybake_error *err);
+
+/* The shared overview file (overview_file.c; README "Tiled bakes"). The identity is the text
+ * that names what the overview was made from: format and daybake version, the keys that change
+ * heights and the map's files with size and time (terrain_source_identity). A load refuses a file
+ * that is not an overview, is damaged, or was made from another identity, naming the file. */
+#define TILE_OVERVIEW_FILE "overview.bin"
+daybake_status tile_overview_identity(const terrain_source *src, char **out, daybake_error *err);
+daybake_status tile_overview_save(const char *path, const terrain_overview *ov, const char *identity,
+                                  daybake_error *err);
+daybake_status tile_overview_load(const char *path, const char *identity, terrain_overview *ov, daybake_error *err);
+daybake_status tile_overview_copy(const terrain_overview *from, terrain_overview *to, daybake_error *err);
 
 /* The window of rows [*w0, *w1) that frames first..last of the part need: the strip plus, toward
  * each frame's sun, every row whose terrain can shadow the strip (README "Tiled bakes": the
@@ -49,6 +62,13 @@ daybake_status tile_overview(const daybake_scene *sc, terrain_source *src, terra
 daybake_status tile_window_rows(const daybake_scene *sc, const terrain_overview *ov, const tile_part *t, int soft,
                                 const daybake_sun_frame *frames, int first, int last, int *w0, int *w1,
                                 int *worst_frame, int *worst_rows, daybake_error *err);
+
+/* The same from each block row's maximum and minimum (tile_block_rows, malloc'ed), for trying
+ * many tiles over one overview. */
+daybake_status tile_block_rows(const terrain_overview *ov, float **rowmax, float **rowmin, daybake_error *err);
+void tile_window_rows_of(const daybake_scene *sc, const terrain_overview *ov, const float *rowmax, const float *rowmin,
+                         const tile_part *t, int soft, const daybake_sun_frame *frames, int first, int last, int *w0,
+                         int *w1, int *worst_frame, int *worst_rows);
 
 /* The notice of the process's peak memory at the end of a part. */
 void tile_notice_peak(const daybake_bake_options *opt, const tile_part *t);

@@ -4,12 +4,18 @@
  * are read whole, once per pass (OIIO has no cheap row window for compressed scanline files).
  * Generated terrain is a function of (i, j) and the seed, so a window's rows are generated alone;
  * the normalisation to [0, 1] takes the whole map's raw range from the overview pass. */
+#define _XOPEN_SOURCE 700 /* realpath, struct stat's st_mtim */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
+#include <cpl_string.h>
+#include <gdal.h>
+
+#include "core/gdal_errors.h"
 #include "core/internal.h"
 #include "terrain/gdal_heightmap.h"
 #include "terrain/oiio_heightmap.h"
@@ -223,4 +229,47 @@ daybake_status terrain_window_load(const terrain_source *src, const terrain_over
   out->row0 = row0;
   out->map_height = ov->height;
   return DAYBAKE_OK;
+}
+
+/* One line per file the map is read from: its absolute path, size in bytes and modification time
+ * in nanoseconds. GDAL names every file of a dataset (a VRT's sources, a world file, .aux.xml), so
+ * a changed mosaic tile is seen too. */
+static daybake_status file_line(db_buf *b, const char *path, daybake_error *err) {
+  struct stat st;
+  char *real = realpath(path, NULL);
+  int ok = stat(real ? real : path, &st) == 0;
+  if (ok)
+    db_buf_printf(b, "file %s %lld %lld.%09ld\n", real ? real : path, (long long)st.st_size, (long long)st.st_mtim.tv_sec,
+                  (long)st.st_mtim.tv_nsec);
+  free(real);
+  if (!ok) return db_fail(err, DAYBAKE_E_IO, "terrain.heightmap: '%s': cannot read its size and time", path);
+  return DAYBAKE_OK;
+}
+
+daybake_status terrain_source_identity(const terrain_source *src, db_buf *b, daybake_error *err) {
+  terrain_resolved r;
+  int generated = !src->path || !src->path[0];
+  daybake_status s = terrain_resolve_options(&src->opt, generated, &r, err);
+  if (s != DAYBAKE_OK) return s;
+  int band = src->opt.band > 0 ? src->opt.band : 1;
+  /* %a: the doubles' exact bits, so any change of a key that affects heights is seen */
+  db_buf_printf(b, "dx %a\ndy %a\nscale %a\noffset %a\nnodata %d %a\nnodata_mode %d\n", r.dx, r.dy, r.scale, r.offset,
+                r.has_nodata, r.has_nodata ? r.nodata : 0.0, (int)r.mode);
+  if (generated) {
+    db_buf_printf(b, "generated %d %llu\n", src->size, (unsigned long long)src->seed);
+    return DAYBAKE_OK;
+  }
+  db_buf_printf(b, "band %d\n", band);
+  if (!terrain_gdal_should_read(src->path, band)) return file_line(b, src->path, err);
+  db_buf_puts(b, "reader gdal\n");
+  db_gdal_msgs m;
+  db_gdal_begin(&m);
+  GDALDatasetH ds = GDALOpenEx(src->path, GDAL_OF_RASTER | GDAL_OF_READONLY, NULL, NULL, NULL);
+  char **files = ds ? GDALGetFileList(ds) : NULL;
+  if (ds) GDALClose(ds);
+  db_gdal_end();
+  if (!files) return file_line(b, src->path, err);
+  for (int i = 0; files[i] && s == DAYBAKE_OK; i++) s = file_line(b, files[i], err);
+  CSLDestroy(files);
+  return s;
 }

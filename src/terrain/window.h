@@ -41,4 +41,11 @@ size_t terrain_overview_bytes(const terrain_overview *ov);
 daybake_status terrain_window_load(const terrain_source *src, const terrain_overview *ov, int row0, int rows,
                                    long long max_samples, daybake_heightmap *out, daybake_error *err);
 
+/* What the overview depends on, as text lines appended to *b (the caller checks b->failed): the
+ * keys that change heights (cell sizes, height scale and offset, nodata, band) and, for a file,
+ * every file GDAL names for the dataset (or the file itself) with its absolute path, size and
+ * modification time; for generated terrain its size and seed. */
+struct db_buf;
+daybake_status terrain_source_identity(const terrain_source *src, struct db_buf *b, daybake_error *err);
+
 #endif
