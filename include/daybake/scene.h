@@ -144,6 +144,10 @@ typedef struct daybake_bake_result {
   daybake_bake_stats stats;           /* filled on success and on failure */
 } daybake_bake_result;
 
+/* Bakes the scene. A whole-map bake (no tile, no stage) with terrain.memory_budget set first plans
+ * the whole map against the budget; when it does not fit, the bake splits itself into the fewest
+ * tile parts that do, bakes them one after the other into OUT/tiled_staging and merges them into
+ * OUT (README "Tiled bakes"). */
 daybake_status daybake_bake(const daybake_scene *scene, const daybake_bake_options *opt,
                             daybake_bake_result *result, daybake_error *err);
 

@@ -49,8 +49,8 @@ static const key_def keys[] = {
   {{"terrain", "nodata", "number|none", "none", "stored units", "stored value that marks missing samples (e.g. -32768 for SRTM); NaN and Inf always do; unless set, the band's NoData"}, K_NODATA, 0, 0, 0, 0},
   {{"terrain", "nodata_mode", "fill|hole", "fill", "", "missing samples are filled from their neighbours, or kept as holes (cast no shadow, bake as 0)"}, K_NODATA_MODE, F(terrain.nodata_hole), 0, 0},
   {{"terrain", "north_offset", "number|auto", "auto", "degrees", "true azimuth of grid-up (clockwise from true north; UTM west of the central meridian: negative); subtracted from the sun azimuth; auto = the file's grid convergence at the map centre, 0 without a CRS"}, K_NUM_AUTO, F(terrain.north_offset), -360, 360},
-  {{"terrain", "tile", "int", "0", "rows", "rows per tile when a bake is split into tile parts (daybake plan; each part a daybake bake --tile I/N); 0 = the whole map"}, K_INT, F(terrain.tile), 0, 1 << 30},
-  {{"terrain", "memory_budget", "number", "0", "MiB", "most memory a bake or tile part may plan for its heightmap window, tracer and frame buffers; more is refused, naming the frame and rows; 0 = no limit"}, K_DOUBLE, F(terrain.memory_budget), 0, 1e9},
+  {{"terrain", "tile", "int", "0", "rows", "rows per tile when daybake plan splits a bake into tile parts without --tiles (each part a daybake bake --tile I/N); 0 = the plan chooses by terrain.memory_budget, else the whole map"}, K_INT, F(terrain.tile), 0, 1 << 30},
+  {{"terrain", "memory_budget", "number", "0", "MiB", "most memory a bake or tile part may plan for its heightmap window, tracer and frame buffers; a whole-map bake over it splits itself into tile parts and merges them, a tile part over it is refused naming the frame and rows; 0 = no limit"}, K_DOUBLE, F(terrain.memory_budget), 0, 1e9},
   {{"terrain", "normals", "central|horn", "central", "", "gradient for the slope term: central differences or Horn's 3x3 (gdaldem -alg Horn)"}, K_NORMALS, F(terrain.normals), 0, 0},
 
   {{"sun", "mode", "astronomical|keyframes", "astronomical", "", "sun from NREL SPA for a place and date, or from sun.keyframes"}, K_SUNMODE, F(sun.mode), 0, 0},
