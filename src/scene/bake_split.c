@@ -128,11 +128,20 @@ daybake_status bake_split(const daybake_scene *scene, const daybake_bake_options
   else if (scene->output.dir[0]) snprintf(dir, sizeof dir, "%s", scene->output.dir);
   else snprintf(dir, sizeof dir, "output/%s", scene->name);
   snprintf(staging, sizeof staging, "%s/" STAGING_NAME, dir);
+  /* The day's frames of OUT are locked while the parts are baked, so that no other bake of OUT
+   * (a split one would remove this staging) runs beside it; the merge takes the lock itself. */
+  struct stat dst;
+  int existed = stat(dir, &dst) == 0, lock_fd = -1;
+  if ((s = db_mkdir_p(dir, err)) == DAYBAKE_OK) s = db_folder_lock(dir, 0, tp.nframes - 1, &lock_fd, err);
   /* A staging folder left by an earlier split that failed is of no use to this one (its tiles
    * may differ): start afresh. */
-  if (remove_tree(staging) != 0) {
+  if (s == DAYBAKE_OK && remove_tree(staging) != 0)
+    s = db_fail(err, DAYBAKE_E_IO, "%s: cannot remove the staging an earlier split left", staging);
+  if (s != DAYBAKE_OK) {
+    if (lock_fd >= 0) db_folder_unlock(dir, lock_fd, 1);
+    if (!existed) rmdir(dir); /* only when empty */
     terrain_overview_free(&tp.ov);
-    return db_fail(err, DAYBAKE_E_IO, "%s: cannot remove the staging an earlier split left", staging);
+    return s;
   }
   split_ctx sc = {&opt, 0, tp.tiles, tp.nframes};
   daybake_bake_result pr;
@@ -159,6 +168,8 @@ daybake_status bake_split(const daybake_scene *scene, const daybake_bake_options
     }
   }
   terrain_overview_free(&tp.ov);
+  db_folder_unlock(dir, lock_fd, 1);
+  if (s != DAYBAKE_OK && !existed) { rmdir(staging); rmdir(dir); } /* only when empty */
   if (s != DAYBAKE_OK)
     return db_fail_prefix(err, s, "tile %d/%d of the split bake (the parts baked so far are kept in %s): ", sc.part,
                           tp.tiles, staging);
