@@ -19,7 +19,10 @@ typedef struct daybake_plan_options {
   const char *preset;          /* the preset file as given; NULL: the built-in default scene */
   const char *const *sets;     /* the --set overrides, in order */
   int nsets;
-  int tiles;                   /* row strips (0 or 1: whole frames) */
+  int tiles;                   /* row strips (1: whole frames; 0: terrain.tile rows each, else
+                                  the fewest terrain.memory_budget allows, else whole frames).
+                                  With strips, the plan makes the whole map's overview once
+                                  (DIR/overview.bin) and every job reads it (--overview) */
   int frames_per_job;          /* frames in each range (0: from ranges) */
   int ranges;                  /* frame ranges when frames_per_job is 0 (0: 1) */
   const char *out_dir;         /* the bake's folder (NULL: the scene's output.dir) */
