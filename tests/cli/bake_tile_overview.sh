@@ -36,6 +36,11 @@ printf '\x7f' | dd of=flipped.bin bs=1 seek=$(($(stat -c %s flipped.bin) - 20)) 
 refused flipped.bin "damaged"
 head -c 150 pl/overview.bin > short.bin
 refused short.bin "too short"
+head -c $(($(stat -c %s pl/overview.bin) - 4)) pl/overview.bin > cut.bin
+refused cut.bin "its size is not what its header says"
+cp pl/overview.bin huge.bin   # nbx = 2^31 - 1: refused from the header, before any allocation
+printf '\xff\xff\xff\x7f' | dd of=huge.bin bs=1 seek=36 conv=notrunc 2>/dev/null
+refused huge.bin "its map and block sizes do not agree"
 cp pl/plan.json notone.bin
 refused notone.bin "not a daybake overview"
 refused pl/overview.bin "made for another map or terrain settings (it says 'scale " --set terrain.height_scale=2
