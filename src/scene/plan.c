@@ -139,6 +139,7 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
   /* Without --tiles: terrain.tile rows a tile, else the fewest tiles terrain.memory_budget allows
    * (as a bake that splits itself plans them, for --threads or this node's cores). */
   terrain_overview ov = {0};
+  char *identity = NULL;
   if (s == DAYBAKE_OK && o->tiles == 0 && eff->terrain.tile > 0 && rows > 0)
     tiles = (int)(((long long)rows + eff->terrain.tile - 1) / eff->terrain.tile);
   else if (s == DAYBAKE_OK && o->tiles == 0 && eff->terrain.memory_budget > 0) {
@@ -156,9 +157,19 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
     tile_part tp = {0, tiles, 0, 1, 1, rows};
     s = tile_check_scene(eff, &tp, err);
   }
+  int per = o->frames_per_job, ranges = o->ranges > 0 ? o->ranges : 1;
+  if (s == DAYBAKE_OK && per > 0) ranges = (nframes + per - 1) / per;
+  if (s == DAYBAKE_OK && ranges > nframes)
+    s = db_fail(err, DAYBAKE_E_INVALID, "plan: --ranges %d: the day has only %d frames", ranges, nframes);
+  char dir[DAYBAKE_PATH_MAX];
+  if (s == DAYBAKE_OK) {
+    const char *d = o->out_dir && *o->out_dir ? o->out_dir : eff->output.dir;
+    char def[DAYBAKE_PATH_MAX];
+    if (!*d) { snprintf(def, sizeof def, "output/%s", eff->name); d = def; }
+    s = absolute(dir, sizeof dir, cwd, d, err);
+  }
   /* The overview every tile job shares, made here once (the jobs would each read the whole map
    * for it), with the identity of the map and keys it was made from. */
-  char *identity = NULL;
   if (s == DAYBAKE_OK && tiles > 1) {
     terrain_source src;
     daybake_heightmap stats;
@@ -171,17 +182,6 @@ daybake_status daybake_plan_make(const daybake_scene *scene, const daybake_plan_
       s = tile_overview(eff, NULL, NULL, &src, &ov, &stats, err);
     }
     if (s == DAYBAKE_OK) s = tile_overview_identity(&src, &identity, err);
-  }
-  int per = o->frames_per_job, ranges = o->ranges > 0 ? o->ranges : 1;
-  if (s == DAYBAKE_OK && per > 0) ranges = (nframes + per - 1) / per;
-  if (s == DAYBAKE_OK && ranges > nframes)
-    s = db_fail(err, DAYBAKE_E_INVALID, "plan: --ranges %d: the day has only %d frames", ranges, nframes);
-  char dir[DAYBAKE_PATH_MAX];
-  if (s == DAYBAKE_OK) {
-    const char *d = o->out_dir && *o->out_dir ? o->out_dir : eff->output.dir;
-    char def[DAYBAKE_PATH_MAX];
-    if (!*d) { snprintf(def, sizeof def, "output/%s", eff->name); d = def; }
-    s = absolute(dir, sizeof dir, cwd, d, err);
   }
   free(eff);
   if (s != DAYBAKE_OK) { terrain_overview_free(&ov); free(identity); return s; }
