@@ -102,6 +102,10 @@ typedef struct daybake_bake_options {
                                          and its sun-hours sums, listed in the manifest under
                                          "staging" (the outputs under "deferred"). A scene with
                                          none of those outputs stages nothing. */
+  const char *overview;               /* a tile part: the whole map's overview made by `daybake
+                                         plan` (DIR/overview.bin, `--overview`), read instead of
+                                         the whole map; refused when it was made from another map
+                                         or terrain settings. NULL: the part makes its own. */
 } daybake_bake_options;
 
 void daybake_bake_options_default(daybake_bake_options *opt);
@@ -140,6 +144,10 @@ typedef struct daybake_bake_result {
   daybake_bake_stats stats;           /* filled on success and on failure */
 } daybake_bake_result;
 
+/* Bakes the scene. A whole-map bake (no tile, no stage) with terrain.memory_budget set first plans
+ * the whole map against the budget; when it does not fit, the bake splits itself into the fewest
+ * tile parts that do, bakes them one after the other into OUT/tiled_staging and merges them into
+ * OUT (README "Tiled bakes"). */
 daybake_status daybake_bake(const daybake_scene *scene, const daybake_bake_options *opt,
                             daybake_bake_result *result, daybake_error *err);
 
