@@ -17,7 +17,8 @@
  * differ with linear weights, 0.8% with the Catmull-Rom weights used here); so where the far
  * estimate decides and lies within its own uncertainty of h(p) (a band of SF_TAU_SPREAD times the
  * two neighbours' disagreement, where their maxima are not in their first cell, plus SF_TAU_BEND
- * times the cubic and linear interpolations' disagreement, plus SF_TAU_METRES), the sample's ray
+ * times the cubic and linear interpolations' disagreement, plus SF_TAU_METRES; narrower on a map
+ * that is smooth within a cell, sf_band_scale), the sample's ray
  * is walked exactly (surface.c, block-maximum pyramid) and H is bounded by the answer; no walk is
  * needed where the far point lies on a sample (axes, diagonals), and soft shadows skip the walks.
  * Accuracy, walk rates and cost: README tables, `daybake bench`.
@@ -53,11 +54,14 @@
 #define SF_NONE_BELOW (-1e29f)
 /* Columns of an x-major frame kept before they are written out row by row (a multiple of 4). */
 #define SF_TILE 16
+/* Roughness (sf_band_scale) at and above which the marginal band is the full one (SF_TAU_*). */
+#define SF_ROUGH_REF 0.3
 
 typedef struct sf_state {
   float *ht;      /* transposed heights: ht[i * H + j] = h[j * W + i] (x-major frames) */
   float *nanline; /* max(W, H) NaNs: the line beyond an open map's sun-side edge */
   surf_blockmax bm; /* block maxima for the exact walks of marginal samples */
+  double band_scale; /* sf_band_scale: the marginal band's spread, bend and metres terms scale by it */
 } sf_state;
 
 static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) {
@@ -67,6 +71,41 @@ static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) 
    * accumulators, result) and the column ring of x-major frames */
   return (size_t)width * (size_t)height * sizeof(float) + surf_blockmax_bytes(width, height) + n * sizeof(float) +
          (11 * (n + 10) + SF_TILE * n) * sizeof(float); /* lines padded by K + 4 = 5 a side */
+}
+
+/* The marginal band's scale for this map: r = (mean |second difference|) / (mean |first
+ * difference|) of the heights (central, both axes, where the neighbours are finite) says how much
+ * the terrain bends within a cell; the scale is (r / SF_ROUGH_REF)^2, at most 1. A DEM at its
+ * native resolution has relief at the cell scale (r about 0.5-0.7: the full band, as the band was
+ * sized on such maps); one resampled several times finer is smooth within a cell (r about 0.1).
+ * There the shadow heights of neighbouring rays are smooth between the rays too, so the far
+ * estimate errs far less than the band's terms assume, and fewer samples lie near a shadow edge
+ * per sample of the map, so the same disagreement bound allows a narrower band. Only ever
+ * narrower than the full band: a map rough at the cell scale keeps it. Rows are summed
+ * separately and added in order, so that the value does not depend on the thread count. */
+static double sf_band_scale(const daybake_heightmap *hm, int threads) {
+  const long W = hm->width, H = hm->height;
+  if (W < 3 || H < 3) return 1.0;
+  double *rs = malloc((size_t)H * 2 * sizeof(double));
+  if (!rs) return 1.0; /* the band as at native resolution: only slower */
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long j = 1; j < H - 1; j++) {
+    double a = 0, b = 0;
+    const float *r = hm->h + (size_t)j * (size_t)W;
+    for (long i = 1; i < W - 1; i++) {
+      const double c = r[i], xm = r[i - 1], xp = r[i + 1], ym = r[i - W], yp = r[i + W];
+      const double s = fabs(xp - 2.0 * c + xm) + fabs(yp - 2.0 * c + ym), f = 0.5 * (fabs(xp - xm) + fabs(yp - ym));
+      if (s == s && f == f) { a += s; b += f; }
+    }
+    rs[2 * j] = a;
+    rs[2 * j + 1] = b;
+  }
+  double a = 0, b = 0;
+  for (long j = 1; j < H - 1; j++) { a += rs[2 * j]; b += rs[2 * j + 1]; }
+  free(rs);
+  if (!(b > 0)) return 1.0;
+  const double r = a / b / SF_ROUGH_REF;
+  return r < 1.0 ? r * r : 1.0;
 }
 
 static daybake_status sf_create(const daybake_heightmap *hm, const daybake_trace_options *opt, void **state,
@@ -90,6 +129,7 @@ static daybake_status sf_create(const daybake_heightmap *hm, const daybake_trace
     for (size_t ib = 0; ib < W; ib += 32)
       for (size_t j = (size_t)jb; j < H && j < (size_t)jb + 32; j++)
         for (size_t i = ib; i < W && i < ib + 32; i++) st->ht[i * H + j] = hm->h[j * W + i];
+  st->band_scale = sf_band_scale(hm, trace_threads(opt));
   *state = st;
   return DAYBAKE_OK;
 }
@@ -111,7 +151,8 @@ static void sf_destroy(void *state) {
 /* Marginal band of the far estimate (see sf_finish): SF_TAU_SPREAD * |H1 - H0| where either
  * neighbour's maximum lies beyond its own first cell, plus SF_TAU_BEND * |cubic - linear| (how far
  * H bends between the rays: where neighbouring rays see different casters the two interpolations
- * part, where H is merely steep across rays they agree), plus SF_TAU_METRES per 4356 m of relief.
+ * part, where H is merely steep across rays they agree), plus SF_TAU_METRES per 4356 m of relief,
+ * all three times the map's sf_band_scale (1 on the native DEMs these figures were measured on).
  * Measured worst disagreement on the real DEMs (Mont Blanc / Jacksboro) and walks per frame at
  * 4096^2, 290 deg, 10 deg: (2, 0, 1): 0.097 / 0.172%, 241k walks; (1, 2, 0.5): 0.114 / 0.130%,
  * 186k; (1, 3, 0.5): 0.099 / 0.108%, 199k; (0.75, 2.5, 0.5): 0.128 / 0.158%, 173k. */
@@ -408,12 +449,15 @@ typedef struct sf_ctx {
 /* The marginal band's constants (see SF_TAU_SPREAD); none where the far point lies on a sample
  * (on an axis or a diagonal): the far field is then not interpolated and needs no check. (w rounds
  * to 1 in float where t = 1 - 1e-16 at 45 degrees: the weights are then (0, 0, 1, 0).) */
-static void sf_frame_band(sf_frame *fr, const daybake_heightmap *hm) {
+static void sf_frame_band(sf_frame *fr, const daybake_heightmap *hm, double band_scale) {
   const double relief_scale = hm->hmax > hm->hmin ? ((double)hm->hmax - (double)hm->hmin) / 4356.0 : 1.0;
   fr->tau_a = (float)SF_TAU_SPREAD;
   fr->d_far = SF_D_FAR;
   fr->tau_b = (float)(SF_TAU_METRES * relief_scale);
   fr->tau_c = (float)SF_TAU_BEND;
+  fr->tau_a *= (float)band_scale;
+  fr->tau_b *= (float)band_scale;
+  fr->tau_c *= (float)band_scale;
   if (fr->w == 0.0f || fr->w == 1.0f) { fr->tau_a = 0.0f; fr->tau_c = 0.0f; fr->tau_b = -1.0f; }
 }
 
@@ -759,7 +803,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   cx.tan_hi = cx.el_deg + cx.r_deg >= 90 ? INFINITY : tan(db_rad(cx.el_deg + cx.r_deg));
   cx.d_max = surf_max_distance(hm, cx.edge, sun->east, sun->south);
   sf_frame_init(&cx.fr, &cx.g, sun->tan_el, SF_NEAR_STEPS);
-  sf_frame_band(&cx.fr, hm);
+  sf_frame_band(&cx.fr, hm, st->band_scale);
   long ext = sweep_extension_steps(hm, &cx.g, cx.edge, SF_NEAR_STEPS, cx.d_max);
   cx.mv_first = cx.g.sa > 0 ? (long)cx.nm - 1 + ext : -ext;
   cx.nsteps = (long)cx.nm + ext;
