@@ -85,7 +85,45 @@ static void check_handover(void) {
   daybake_heightmap_free(&hm);
 }
 
+/* A map smooth within a cell (generated terrain upsampled 4 x, bilinear: its band is narrowed,
+ * sf_band_scale) stays within the bound of the crops at low and high sun off the axes, and gives
+ * the same bytes at 1 and 3 threads (the band's scale is summed row by row). */
+static void check_smooth_map(void) {
+  const int f = 4, n0 = 160;
+  daybake_heightmap src = generated(n0, n0, 5, 2000.0);
+  const int n = (n0 - 1) * f + 1;
+  daybake_heightmap hm = scene_new(n, n, src.dx / f, src.dy / f);
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < n; i++) {
+      const int ci = i / f < n0 - 1 ? i / f : n0 - 2, cj = j / f < n0 - 1 ? j / f : n0 - 2;
+      const double u = (double)(i - ci * f) / f, v = (double)(j - cj * f) / f;
+      const float *r0 = src.h + (size_t)cj * n0 + ci, *r1 = r0 + n0;
+      hm.h[(size_t)j * n + i] = (float)((1 - v) * ((1 - u) * r0[0] + u * r0[1]) + v * ((1 - u) * r1[0] + u * r1[1]));
+    }
+  scene_finish(&hm);
+  daybake_trace_options o = scene_options(DAYBAKE_METHOD_SWEEPFAST, DAYBAKE_EDGE_OPEN);
+  const double azs[] = {213.7, 290}, els[] = {5, 20};
+  for (int a = 0; a < 2; a++)
+    for (int e = 0; e < 2; e++) {
+      double d = scene_vs_reference(&hm, o, azs[a], els[e], NULL);
+      fprintf(stderr, "sweepfast smooth %dx%d az %5.1f el %2.0f: %.3f%%\n", n, n, azs[a], els[e], d);
+      CHECK_MSG(d <= 0.3, "smooth map az %g el %g: %.3f%% > 0.3%%", azs[a], els[e], d);
+    }
+  const size_t ns = (size_t)n * (size_t)n;
+  float *v1 = malloc(ns * sizeof(float)), *v3 = malloc(ns * sizeof(float));
+  o.threads = 1;
+  CHECK(scene_trace(&hm, &o, 290, 10, v1) == DAYBAKE_OK);
+  o.threads = 3;
+  CHECK(scene_trace(&hm, &o, 290, 10, v3) == DAYBAKE_OK);
+  CHECK_MSG(memcmp(v1, v3, ns * sizeof(float)) == 0, "smooth map: 1 and 3 threads differ");
+  free(v1);
+  free(v3);
+  scene_free(&hm);
+  daybake_heightmap_free(&src);
+}
+
 int main(void) {
+  check_smooth_map();
   check_handover();
   check_vector_widths();
   scene_check_method_on_dems(DAYBAKE_METHOD_SWEEPFAST, 0.3, 0.012);
