@@ -367,26 +367,11 @@ daybake_status frame_plan_tiles(const daybake_scene *scene, const daybake_frame_
   daybake_status s = context_head(c, scene, &opt, err);
   /* The overview gives the whole map's size and relief (the models) in one streamed pass, and the
    * block maxima the parts' halos are planned from. */
-  if (s == DAYBAKE_OK) {
-    scene_terrain_options(c->sc, &c->src.opt);
-    c->src.path = c->sc->terrain.heightmap;
-    c->src.size = c->sc->terrain.size;
-    c->src.seed = c->sc->terrain.seed;
-    s = terrain_overview_build(&c->src, &c->ov, err);
-    if (s != DAYBAKE_OK) s = db_fail_prefix(err, s, c->src.path[0] ? "terrain.heightmap: " : "terrain (generated): ");
-  }
+  if (s == DAYBAKE_OK) s = tile_overview_make(c->sc, NULL, NULL, &c->src, &c->ov, err);
   float *rowmax = NULL, *rowmin = NULL;
   if (s == DAYBAKE_OK) {
-    daybake_heightmap *w = &c->whole;
-    memset(w, 0, sizeof *w);
-    w->width = c->ov.width;
-    w->height = c->ov.height;
-    w->dx = c->ov.dx;
-    w->dy = c->ov.dy;
-    w->base = c->ov.base;
-    w->hmax = c->ov.hmax;
-    w->holes = c->ov.missing;
-    scene_decide_models(c->sc, w, c->frames, c->nframes, &c->models);
+    tile_overview_figures(&c->ov, &c->whole);
+    scene_decide_models(c->sc, &c->whole, c->frames, c->nframes, &c->models);
     out->width = c->ov.width;
     out->height = c->ov.height;
     out->nframes = c->nframes;

@@ -87,8 +87,8 @@ char *tile_staging_json(const tile_part *t, int channels, int first, int last, i
   return b.data;
 }
 
-daybake_status tile_overview(const daybake_scene *sc, const char *file, const terrain_overview *shared,
-                             terrain_source *src, terrain_overview *ov, daybake_heightmap *stats, daybake_error *err) {
+daybake_status tile_overview_make(const daybake_scene *sc, const char *file, const terrain_overview *shared,
+                                  terrain_source *src, terrain_overview *ov, daybake_error *err) {
   memset(src, 0, sizeof *src);
   scene_terrain_options(sc, &src->opt);
   src->path = sc->terrain.heightmap;
@@ -107,15 +107,10 @@ daybake_status tile_overview(const daybake_scene *sc, const char *file, const te
     s = terrain_overview_build(src, ov, err);
   }
   if (s != DAYBAKE_OK) return db_fail_prefix(err, s, src->path[0] ? "terrain.heightmap: " : "terrain (generated): ");
-  if (ov->missing && !sc->terrain.nodata_hole) {
-    s = db_fail(err, DAYBAKE_E_INVALID,
-                "--tile: the map has %zu NaN or nodata samples, and filling them (terrain.nodata_hole = false) takes "
-                "the nearest finite samples along whole rows, columns and diagonals of the map; a tile cannot: set "
-                "terrain.nodata_hole = true or bake the map whole", ov->missing);
-    terrain_overview_free(ov);
-    return s;
-  }
-  /* The whole map's figures, for the models and the manifest (no samples). */
+  return DAYBAKE_OK;
+}
+
+void tile_overview_figures(const terrain_overview *ov, daybake_heightmap *stats) {
   memset(stats, 0, sizeof *stats);
   stats->width = ov->width;
   stats->height = ov->height;
@@ -124,6 +119,21 @@ daybake_status tile_overview(const daybake_scene *sc, const char *file, const te
   stats->base = ov->base;
   stats->hmax = ov->hmax;
   stats->holes = ov->missing;
+}
+
+daybake_status tile_overview(const daybake_scene *sc, const char *file, const terrain_overview *shared,
+                             terrain_source *src, terrain_overview *ov, daybake_heightmap *stats, daybake_error *err) {
+  daybake_status s = tile_overview_make(sc, file, shared, src, ov, err);
+  if (s != DAYBAKE_OK) return s;
+  if (ov->missing && !sc->terrain.nodata_hole) {
+    s = db_fail(err, DAYBAKE_E_INVALID,
+                "--tile: the map has %zu NaN or nodata samples, and filling them (terrain.nodata_hole = false) takes "
+                "the nearest finite samples along whole rows, columns and diagonals of the map; a tile cannot: set "
+                "terrain.nodata_hole = true or bake the map whole", ov->missing);
+    terrain_overview_free(ov);
+    return s;
+  }
+  tile_overview_figures(ov, stats);
   return DAYBAKE_OK;
 }
 

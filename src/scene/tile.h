@@ -44,6 +44,13 @@ char *tile_staging_json(const tile_part *t, int channels, int first, int last, i
  * else made in one streamed pass over the map. */
 daybake_status tile_overview(const daybake_scene *sc, const char *file, const terrain_overview *shared,
                              terrain_source *src, terrain_overview *ov, daybake_heightmap *stats, daybake_error *err);
+/* tile_overview without the refusal: the overview alone (a whole-map bake's plan, which may bake
+ * a map with holes to fill whole). */
+daybake_status tile_overview_make(const daybake_scene *sc, const char *file, const terrain_overview *shared,
+                                  terrain_source *src, terrain_overview *ov, daybake_error *err);
+/* The whole map's figures from its overview, as a heightmap without samples (for the models and
+ * the manifest). */
+void tile_overview_figures(const terrain_overview *ov, daybake_heightmap *stats);
 
 /* The shared overview file (overview_file.c; README "Tiled bakes"). The identity is the text
  * that names what the overview was made from: format and daybake version, the keys that change
