@@ -22,7 +22,7 @@
 #include "terrain/terrain_internal.h"
 #include "terrain/window.h"
 
-#define CHUNK_SAMPLES (4LL << 20) /* samples per streamed chunk of the overview pass */
+#define CHUNK_SAMPLES (4LL << 20) /* samples per streamed chunk: the overview pass, a window read by GDAL */
 #define MAX_BLOCKS (1L << 20)     /* overview blocks: 8 MiB of maxima and minima at most */
 
 void terrain_overview_free(terrain_overview *ov) {
@@ -188,33 +188,44 @@ daybake_status terrain_window_load(const terrain_source *src, const terrain_over
   size_t n = (size_t)ov->width * (size_t)rows;
   float *h = db_alloc(n, sizeof(float), err);
   if (!h) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: window of %d rows: ", rows);
-  terrain_image img = {0}, whole = {0};
-  const void *data = NULL;
+  terrain_image whole = {0};
+  float hmin = INFINITY, hmax = -INFINITY;
+  size_t holes = 0;
+  int gdal = !generated && terrain_gdal_should_read(src->path, src->opt.band > 0 ? src->opt.band : 1);
+  /* GDAL windows are read CHUNK_SAMPLES at a time and converted before the next, so the file's
+   * samples and the blocks GDAL caches while reading them are one chunk's (each read opens and
+   * closes the dataset), not a second copy of the window beside its heights. */
+  int chunk = gdal ? ((int)(CHUNK_SAMPLES / ov->width) > 1 ? (int)(CHUNK_SAMPLES / ov->width) : 1) : rows;
   if (generated) {
     float lo, hi;
     s = terrain_generate_raw(ov->width, ov->height, src->seed, 0, row0, rows, h, &lo, &hi, err);
-  } else {
-    int gdal = terrain_gdal_should_read(src->path, src->opt.band > 0 ? src->opt.band : 1);
-    s = file_rows(src, gdal, &whole, row0, rows, limit, &img, &data, err);
-    if (s == DAYBAKE_OK && !gdal) img.type = whole.type;
   }
-  float hmin = INFINITY, hmax = -INFINITY;
-  size_t holes = 0;
-  for (size_t k = 0; s == DAYBAKE_OK && k < n; k++) {
-    double v;
-    if (generated) {
-      h[k] = terrain_generated_height(h[k], ov->raw_lo, ov->raw_span, r.scale, r.offset, ov->base);
-    } else if (terrain_sample_height(data, img.type, k, &r, &v)) {
-      h[k] = (float)(v - ov->base);
-    } else {
-      h[k] = NAN;
-      holes++;
-      continue;
+  for (int c0 = 0; s == DAYBAKE_OK && c0 < rows; c0 += chunk) {
+    int crows = c0 + chunk <= rows ? chunk : rows - c0;
+    terrain_image img = {0};
+    const void *data = NULL;
+    if (!generated) {
+      s = file_rows(src, gdal, &whole, row0 + c0, crows, limit, &img, &data, err);
+      if (s == DAYBAKE_OK && !gdal) img.type = whole.type;
     }
-    if (h[k] < hmin) hmin = h[k];
-    if (h[k] > hmax) hmax = h[k];
+    float *hc = h + (size_t)c0 * (size_t)ov->width;
+    size_t nc = (size_t)crows * (size_t)ov->width;
+    for (size_t k = 0; s == DAYBAKE_OK && k < nc; k++) {
+      double v;
+      if (generated) {
+        hc[k] = terrain_generated_height(hc[k], ov->raw_lo, ov->raw_span, r.scale, r.offset, ov->base);
+      } else if (terrain_sample_height(data, img.type, k, &r, &v)) {
+        hc[k] = (float)(v - ov->base);
+      } else {
+        hc[k] = NAN;
+        holes++;
+        continue;
+      }
+      if (hc[k] < hmin) hmin = hc[k];
+      if (hc[k] > hmax) hmax = hc[k];
+    }
+    terrain_image_free(&img);
   }
-  terrain_image_free(&img);
   terrain_image_free(&whole);
   if (s != DAYBAKE_OK) { free(h); return s; }
   out->width = ov->width;
