@@ -14,6 +14,11 @@
 #include "manifest/checksum.h"
 #include "encode/quantize.h"
 
+/* Samples (pixels x channels) converted and written at a time, and the fewest rows a band has
+ * (EXR's zip compresses 16 scan lines a chunk). */
+#define IMAGE_BAND_SAMPLES (1 << 20)
+#define IMAGE_BAND_MIN_ROWS 16
+
 typedef enum image_format { FORMAT_EXR, FORMAT_PNG, FORMAT_TIFF } image_format;
 
 typedef struct sink_images {
@@ -75,39 +80,62 @@ static daybake_status sink_images_add_frame(void *self, const daybake_frame *fra
   else snprintf(path, sizeof path, "%s", rel);
   if ((st = db_mkdir_parents(path, err)) != DAYBAKE_OK) return st;
 
-  float *converted;
+  /* Colour-converted, quantised and written a band of rows at a time into one open file, the
+   * checksum streamed over the same rows: the bytes of a whole-frame write, with a band's buffers
+   * instead of two whole-frame copies (what lets a tile part's wide strip stay in its budget). */
+  size_t row_samples = (size_t)frame->width * (size_t)frame->channels;
+  int band = (int)(IMAGE_BAND_SAMPLES / row_samples);
+  if (band < IMAGE_BAND_MIN_ROWS) band = IMAGE_BAND_MIN_ROWS;
+  if (band > frame->height) band = frame->height;
+  size_t elem = db_pixel_type_size(s->type);
+  void *stored = db_alloc((size_t)band * row_samples, elem, err);
+  db_checksum_stream *sum = record ? db_checksum_stream_new() : NULL;
+  if (!stored || (record && !sum)) {
+    free(stored);
+    db_checksum_stream_free(sum);
+    return db_fail(err, DAYBAKE_E_NOMEM, "images: frame %d: out of memory", frame->info.index);
+  }
+  db_image_attr attrs[DB_FRAME_ATTRS];
+  db_image im = {.width = frame->width, .height = frame->height, .channels = frame->channels,
+                 .type = s->type, .pixels = NULL, .attrs = attrs, .geo = s->has_geo ? &s->geo : NULL};
+  im.nattrs = db_frame_attrs(&frame->info, s->color.space, attrs);
+  db_image_stream *out = NULL;
+  st = db_image_stream_open(path, &im, s->format == FORMAT_EXR ? "zip" : NULL, &out, err);
   double color_s = 0;
-  const float *px;
-  if ((st = db_sink_color_apply_copy(&s->color, frame, &px, &converted, &color_s, err)) != DAYBAKE_OK) return st;
+  for (int y = 0; st == DAYBAKE_OK && y < frame->height; y += band) {
+    daybake_frame rows = *frame;
+    rows.height = y + band <= frame->height ? band : frame->height - y;
+    rows.pixels = frame->pixels + (size_t)y * row_samples;
+    float *converted;
+    const float *px;
+    if ((st = db_sink_color_apply_copy(&s->color, &rows, &px, &converted, &color_s, err)) != DAYBAKE_OK) break;
+    size_t count = (size_t)rows.height * row_samples;
+    switch (s->type) {
+    case DB_PIXEL_U8: db_quantize_u8(px, count, stored); break;
+    case DB_PIXEL_U16: db_quantize_u16(px, count, stored); break;
+    case DB_PIXEL_HALF: db_quantize_half(px, count, stored); break;
+    case DB_PIXEL_FLOAT: memcpy(stored, px, count * sizeof(float)); break;
+    }
+    free(converted);
+    /* lossless formats: the rows written are exactly what a reader decodes */
+    if (sum) db_checksum_stream_add(sum, stored, count, elem);
+    st = db_image_stream_rows(out, stored, rows.height, err);
+  }
+  if (st == DAYBAKE_OK) st = db_image_stream_commit(out, err);
+  else db_image_stream_discard(out);
   pthread_mutex_lock(&s->lock);
   s->color_seconds += color_s;
   pthread_mutex_unlock(&s->lock);
-  size_t count = (size_t)frame->width * (size_t)frame->height * (size_t)frame->channels;
-  size_t elem = db_pixel_type_size(s->type);
-  void *stored = db_alloc(count, elem, err);
-  if (!stored) { free(converted); return DAYBAKE_E_NOMEM; }
-  switch (s->type) {
-  case DB_PIXEL_U8: db_quantize_u8(px, count, stored); break;
-  case DB_PIXEL_U16: db_quantize_u16(px, count, stored); break;
-  case DB_PIXEL_HALF: db_quantize_half(px, count, stored); break;
-  case DB_PIXEL_FLOAT: memcpy(stored, px, count * sizeof(float)); break;
-  }
-  free(converted);
-
-  db_image_attr attrs[DB_FRAME_ATTRS];
-  db_image im = {.width = frame->width, .height = frame->height, .channels = frame->channels,
-                 .type = s->type, .pixels = stored, .attrs = attrs, .geo = s->has_geo ? &s->geo : NULL};
-  im.nattrs = db_frame_attrs(&frame->info, s->color.space, attrs);
-  st = db_image_write_atomic(path, &im, 1, s->format == FORMAT_EXR ? "zip" : NULL, NULL, NULL, err);
   if (st == DAYBAKE_OK && record) {
     snprintf(record->file, sizeof record->file, "%s", rel);
-    /* lossless formats: the buffer written is exactly what a reader decodes */
-    db_checksum_pixels(stored, count, elem, record->checksum);
+    db_checksum_stream_end(sum, record->checksum);
+    sum = NULL;
     snprintf(record->pixel_type, sizeof record->pixel_type, "%s", db_pixel_type_name(s->type));
     record->width = frame->width;
     record->height = frame->height;
     record->channels = frame->channels;
   }
+  db_checksum_stream_free(sum);
   free(stored);
   return st;
 }
