@@ -31,6 +31,7 @@
 #include "scene/bake_internal.h"
 #include "scene/plan_internal.h"
 #include "scene/sun_hours.h"
+#include "scene/tile.h"
 
 #define PART_MANIFEST_MAX_BYTES (256ll << 20)
 #define MAX_DAY_SINKS 8
@@ -666,10 +667,12 @@ static daybake_status rows_take(void *ctx, const void *pixels, int rows, daybake
  * as decoded (a stitched frame's stored type; a staged float lightmap), the outputs' own buffers
  * (the video's picture in float, planar and packed copies and YUV frame; KTX2's rows and, with
  * mipmaps, two whole levels; the atlas canvas; the EXR stack's half frame), a whole float frame
- * for a sink that takes only whole frames (none of the bake's), and the sun-hours sums of the
- * whole map. *frame = one frame's bytes as a merge of whole frames held them (the float
+ * for a sink that takes only whole frames (none of the bake's), and the sun-hours maps' strip (its
+ * int64 sums, one map's row of floats and, with holes, its heights; the overview `hole_ov` they
+ * are loaded by). *frame = one frame's bytes as a merge of whole frames held them (the float
  * lightmap and the stitched frame). */
-static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int cols, int rows, double *frame) {
+static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int cols, int rows, const terrain_overview *hole_ov,
+                            double *frame) {
   const daybake_scene *sc = c->sc;
   double W = c->width, H = c->height, ch = c->channels, strip = 0;
   for (int i = 0; i < c->nparts; i++)
@@ -706,8 +709,9 @@ static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int col
     }
   }
   if (sc->output.sun_hours[0] || sc->output.irradiation[0]) {
-    bytes += W * H * 16; /* two int64 sums a sample */
-    if (json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0) > 0) bytes += W * H * 4;
+    int maps = (sc->output.sun_hours[0] != 0) + (sc->output.irradiation[0] != 0);
+    bytes += strip * W * (8.0 * maps + 4); /* an int64 sum a map, and the floats stored */
+    if (hole_ov) bytes += strip * W * 4 + (double)terrain_overview_bytes(hole_ov);
   }
   return bytes;
 }
@@ -723,6 +727,71 @@ static void notice(const merge_ctx *c, const char *fmt, ...) {
   c->opt->notice(c->opt->user, buf);
 }
 
+/* 1 when the sun-hours maps mark holes (NoData): the map has holes kept as holes, as the parts'
+ * manifests say. */
+static int sun_hours_holes(const merge_ctx *c) {
+  return c->sc->terrain.nodata_hole && c->nparts && json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0) > 0;
+}
+
+/* The map's overview, by which a strip's rows of the heightmap are loaded to find its holes: the
+ * plan's (checked against the map's files) or made in one streamed pass. It must describe the map
+ * the parts were baked from. */
+static daybake_status hole_overview(const merge_ctx *c, terrain_source *src, terrain_overview *ov, daybake_error *err) {
+  char file[PATH_MAX + 32] = "";
+  if (c->plan) {
+    snprintf(file, sizeof file, "%s/" TILE_OVERVIEW_FILE, c->dir);
+    if (!db_file_readable(file)) file[0] = 0;
+  }
+  daybake_status s = tile_overview_make(c->sc, file, NULL, src, ov, err);
+  if (s != DAYBAKE_OK) return s;
+  size_t holes = (size_t)json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0);
+  if (ov->width != c->width || ov->height != c->height || ov->missing != holes) {
+    daybake_status m = db_fail(err, DAYBAKE_E_MISMATCH, "terrain.heightmap: %d x %d samples with %zu holes, where the parts "
+                               "were baked from %d x %d with %zu: the map changed since", ov->width, ov->height,
+                               ov->missing, c->width, c->height, holes);
+    terrain_overview_free(ov);
+    return m;
+  }
+  return DAYBAKE_OK;
+}
+
+/* The sun-hours and irradiation maps strip by strip: each strip's sums are the staged sums of the
+ * parts that cover it (its frame ranges), converted and appended to both files, with the strip's
+ * rows of the heightmap for its holes; only a strip is held. */
+static daybake_status write_sun_hours_strips(merge_ctx *c, const char *hours, const char *irradiation,
+                                             const daybake_raster_geo *geo, const char *span, const terrain_source *src,
+                                             const terrain_overview *hole_ov, daybake_error *err) {
+  int strip = 0;
+  for (int i = 0; i < c->nparts; i++)
+    if (c->parts[i].rows > strip) strip = c->parts[i].rows;
+  sun_hours_stream *out;
+  daybake_status s = sun_hours_stream_open(hours, irradiation, c->width, c->height, strip, hole_ov != NULL, geo, span,
+                                           &out, err);
+  if (s != DAYBAKE_OK) return s;
+  char path[DAYBAKE_PATH_MAX * 3 + 8];
+  for (int t = 0; s == DAYBAKE_OK && t < c->tiles; t++) {
+    const part *first = part_of(c, t, 0);
+    if (!first) { s = db_fail(err, DAYBAKE_E_INTERNAL, "sun hours: no part holds tile %d", t); break; }
+    s = sun_hours_strip_begin(out, first->row0, first->rows, err);
+    for (int i = 0; s == DAYBAKE_OK && i < c->nparts; i++) {
+      const part *p = &c->parts[i];
+      if (p->tile != t) continue;
+      snprintf(path, sizeof path, "%s/%s", p->folder, p->staged_sun_hours);
+      s = sun_hours_strip_add(out, path, err);
+    }
+    daybake_heightmap win;
+    memset(&win, 0, sizeof win);
+    if (s == DAYBAKE_OK && hole_ov &&
+        (s = terrain_window_load(src, hole_ov, first->row0, first->rows, c->opt->max_image_samples, &win, err)) != DAYBAKE_OK)
+      db_fail_prefix(err, s, "terrain.heightmap: ");
+    if (s == DAYBAKE_OK) s = sun_hours_strip_write(out, hole_ov ? win.h : NULL, err);
+    daybake_heightmap_free(&win);
+  }
+  if (s == DAYBAKE_OK) s = sun_hours_stream_commit(out, err);
+  sun_hours_stream_free(out);
+  return s;
+}
+
 static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_sun_frame *frames, const scene_geo *geo,
                                    daybake_error *err) {
   const daybake_scene *sc = c->sc;
@@ -730,10 +799,12 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
   int nsinks = 0, cols = 0, rows = 0, lock_fd = -1, listed = 0, by_rows = 1;
   daybake_color_config *color = NULL;
   daybake_manifest *man = NULL;
-  sun_hours *sunh = NULL;
   float *lm = NULL;
-  daybake_heightmap hm;
-  memset(&hm, 0, sizeof hm);
+  int sun_maps = sc->output.sun_hours[0] || sc->output.irradiation[0];
+  terrain_source tsrc;
+  terrain_overview hole_ov;
+  memset(&hole_ov, 0, sizeof hole_ov);
+  int have_ov = 0;
   scene_models models;
   memset(&models, 0, sizeof models);
   models.channels = c->channels;
@@ -762,26 +833,18 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
         !(lm = db_alloc((size_t)c->width * (size_t)c->height * (size_t)c->channels, sizeof(float), err)))
       s = db_fail_prefix(err, DAYBAKE_E_NOMEM, "a %d x %d lightmap: ", c->width, c->height);
   }
+  /* Holes get NoData in the sun-hours maps: that needs the heightmap's own samples, a strip's
+   * rows at a time. */
+  if (s == DAYBAKE_OK && sun_maps && sun_hours_holes(c) && (s = hole_overview(c, &tsrc, &hole_ov, err)) == DAYBAKE_OK)
+    have_ov = 1;
   if (s == DAYBAKE_OK) {
-    double frame, bytes = planned_bytes(c, by_rows, nsinks, cols, rows, &frame);
+    double frame, bytes = planned_bytes(c, by_rows, nsinks, cols, rows, have_ov ? &hole_ov : NULL, &frame);
     c->res->planned_bytes = (long long)bytes;
     c->res->frame_bytes = (long long)frame;
     notice(c, "merge: %d x %d map in %d strip(s); planned memory %.2f MiB (one frame %.2f MiB; %s)", c->width, c->height,
            c->tiles, bytes / 1048576.0, frame / 1048576.0,
            nsinks > 0 && !by_rows ? "whole frames for an output that takes no rows"
            : c->tiles > 1 ? "strip by strip" : "frames copied");
-  }
-  if (s == DAYBAKE_OK && (shn[0][0] || shn[1][0])) {
-    for (int i = 0; i < 2; i++) snprintf(shp[i], sizeof shp[i], "%s/%s", out, shn[i]);
-    s = sun_hours_open(shn[0][0] ? shp[0] : NULL, shn[1][0] ? shp[1] : NULL, c->width, c->height, &sunh, err);
-    for (int i = 0; s == DAYBAKE_OK && i < c->nparts; i++) {
-      const part *p = &c->parts[i];
-      snprintf(path, sizeof path, "%s/%s", p->folder, p->staged_sun_hours);
-      s = sun_hours_add_partial(sunh, path, p->row0, err);
-    }
-    /* Holes get NoData in the maps: that needs the heightmap's own samples. */
-    if (s == DAYBAKE_OK && json_int(db_json_member(c->parts[0].m, "terrain"), "holes", 0) > 0)
-      s = scene_load_terrain(sc, c->opt->max_image_samples, &hm, err);
   }
   if (s == DAYBAKE_OK) {
     int n = snprintf(c->res->manifest, sizeof c->res->manifest, "%s/manifest.json", out);
@@ -844,13 +907,16 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
   }
   for (int k = 0; s == DAYBAKE_OK && k < nsinks; k++)
     if ((s = daybake_sink_finish(sinks[k], err)) != DAYBAKE_OK) db_fail_prefix(err, s, "%s: ", daybake_sink_name(sinks[k]));
-  if (s == DAYBAKE_OK && sunh) {
+  if (s == DAYBAKE_OK && sun_maps) {
     daybake_raster_geo g;
     char span[128];
     snprintf(span, sizeof span, "%s .. %s (%d frames)", frames[0].utc_text, frames[c->nframes - 1].utc_text, c->nframes);
-    daybake_heightmap holes = hm;
+    daybake_heightmap holes;
+    memset(&holes, 0, sizeof holes);
     holes.holes = (size_t)json_int(db_json_member(m0, "terrain"), "holes", 0);
-    s = sun_hours_write(sunh, hm.h && holes.holes ? hm.h : NULL, scene_raster_geo(geo, &holes, 0, &g), span, err);
+    for (int i = 0; i < 2; i++) snprintf(shp[i], sizeof shp[i], "%s/%s", out, shn[i]);
+    s = write_sun_hours_strips(c, shn[0][0] ? shp[0] : NULL, shn[1][0] ? shp[1] : NULL, scene_raster_geo(geo, &holes, 0, &g),
+                               span, &tsrc, have_ov ? &hole_ov : NULL, err);
     if (s == DAYBAKE_OK) {
       db_buf j = {0};
       db_buf_puts(&j, "{\"hours\": ");
@@ -876,8 +942,7 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
   }
   for (int k = 0; k < nsinks; k++) daybake_sink_free(sinks[k]);
   daybake_color_config_free(color);
-  sun_hours_free(sunh);
-  daybake_heightmap_free(&hm);
+  if (have_ov) terrain_overview_free(&hole_ov);
   free(lm);
   if (lock_fd >= 0) db_folder_unlock(out, lock_fd, 1);
   return s;

@@ -18,6 +18,11 @@
 #define HOURS_UNIT (1.0 / 65536.0)      /* seconds per integer step */
 #define ENERGY_UNIT (1.0 / 1048576.0)   /* Wh/m^2 per integer step */
 
+/* hours, irradiation: what a stored sample's integer step is, and the maps' metadata */
+static const double MAP_UNIT[2] = {HOURS_UNIT / 3600.0, ENERGY_UNIT};
+static const char *const MAP_QUANTITY[2] = {"hours of direct sun", "clear-sky direct irradiation on the slope"};
+static const char *const MAP_UNIT_TEXT[2] = {"h", "Wh/m^2"};
+
 struct sun_hours {
   char *hours_path, *irradiation_path;
   int width, height;
@@ -72,29 +77,45 @@ double sun_hours_frame_weight(const daybake_sun_frame *f, int count, int i) {
   return (f[hi].utc - f[lo].utc) / 2.0;
 }
 
+/* The samples as the map stores them: NoData -9999 at holes (NaN in holes_h), else the sum in
+ * its unit; 1 when there was a hole. */
+static int to_float(const int64_t *acc, double unit, const float *holes_h, size_t n, float *px) {
+  int holes = 0;
+  for (size_t k = 0; k < n; k++) {
+    if (holes_h && isnan(holes_h[k])) { px[k] = -9999.0f; holes = 1; continue; }
+    px[k] = (float)((double)acc[k] * unit);
+  }
+  return holes;
+}
+
+/* The map's image without pixels: its georeferencing (NoData declared when it has holes) and
+ * metadata; attrs and geo are the caller's storage. */
+static db_image map_image(int w, int h, int holes, const daybake_raster_geo *geo_in, daybake_raster_geo *geo,
+                          db_image_attr attrs[4], const char *quantity, const char *unit_text, const char *span_text) {
+  memset(geo, 0, sizeof *geo);
+  if (geo_in) *geo = *geo_in;
+  geo->has_nodata = holes;
+  geo->nodata = -9999.0;
+  attrs[0] = (db_image_attr){"daybake:quantity", DB_ATTR_TEXT, quantity, 0, 0};
+  attrs[1] = (db_image_attr){"daybake:unit", DB_ATTR_TEXT, unit_text, 0, 0};
+  attrs[2] = (db_image_attr){"daybake:span", DB_ATTR_TEXT, span_text, 0, 0};
+  attrs[3] = (db_image_attr){"Software", DB_ATTR_TEXT, "daybake " DAYBAKE_VERSION_STRING, 0, 0};
+  db_image im = {.width = w, .height = h, .channels = 1, .type = DB_PIXEL_FLOAT, .pixels = NULL, .attrs = attrs,
+                 .nattrs = 4, .geo = geo};
+  return im;
+}
+
 static daybake_status write_map(const char *path, const int64_t *acc, double unit, const float *holes_h, int w, int h,
                                 const daybake_raster_geo *geo_in, const char *quantity, const char *unit_text,
                                 const char *span_text, daybake_error *err) {
   size_t n = (size_t)w * (size_t)h;
   float *px = db_alloc(n, sizeof(float), err);
   if (!px) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "%s: ", path);
-  int holes = 0;
-  for (size_t k = 0; k < n; k++) {
-    if (holes_h && isnan(holes_h[k])) { px[k] = -9999.0f; holes = 1; continue; }
-    px[k] = (float)((double)acc[k] * unit);
-  }
-  daybake_raster_geo geo = {0};
-  if (geo_in) geo = *geo_in;
-  geo.has_nodata = holes;
-  geo.nodata = -9999.0;
-  db_image_attr attrs[4] = {
-    {"daybake:quantity", DB_ATTR_TEXT, quantity, 0, 0},
-    {"daybake:unit", DB_ATTR_TEXT, unit_text, 0, 0},
-    {"daybake:span", DB_ATTR_TEXT, span_text, 0, 0},
-    {"Software", DB_ATTR_TEXT, "daybake " DAYBAKE_VERSION_STRING, 0, 0},
-  };
-  db_image im = {.width = w, .height = h, .channels = 1, .type = DB_PIXEL_FLOAT, .pixels = px, .attrs = attrs,
-                 .nattrs = 4, .geo = &geo};
+  int holes = to_float(acc, unit, holes_h, n, px);
+  daybake_raster_geo geo;
+  db_image_attr attrs[4];
+  db_image im = map_image(w, h, holes, geo_in, &geo, attrs, quantity, unit_text, span_text);
+  im.pixels = px;
   daybake_status st = db_mkdir_parents(path, err);
   if (st == DAYBAKE_OK) st = db_image_write_atomic(path, &im, 1, NULL, NULL, NULL, err);
   free(px);
@@ -105,11 +126,11 @@ daybake_status sun_hours_write(sun_hours *s, const float *holes_h, const daybake
                                daybake_error *err) {
   daybake_status st = DAYBAKE_OK;
   if (s->seconds)
-    st = write_map(s->hours_path, s->seconds, HOURS_UNIT / 3600.0, holes_h, s->width, s->height, geo,
-                   "hours of direct sun", "h", span_text, err);
+    st = write_map(s->hours_path, s->seconds, MAP_UNIT[0], holes_h, s->width, s->height, geo, MAP_QUANTITY[0],
+                   MAP_UNIT_TEXT[0], span_text, err);
   if (st == DAYBAKE_OK && s->energy)
-    st = write_map(s->irradiation_path, s->energy, ENERGY_UNIT, holes_h, s->width, s->height, geo,
-                   "clear-sky direct irradiation on the slope", "Wh/m^2", span_text, err);
+    st = write_map(s->irradiation_path, s->energy, MAP_UNIT[1], holes_h, s->width, s->height, geo, MAP_QUANTITY[1],
+                   MAP_UNIT_TEXT[1], span_text, err);
   return st;
 }
 
@@ -147,10 +168,13 @@ daybake_status sun_hours_write_partial(const sun_hours *s, int row0, int rows, c
   return st;
 }
 
-daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, daybake_error *err) {
+/* Adds the staged part at path into the kept arrays at rows row0..; want_rows > 0: the part must
+ * hold exactly that many rows. */
+static daybake_status add_partial_rows(sun_hours *s, const char *path, int row0, int want_rows, daybake_error *err) {
   int fd;
   long long size;
-  size_t whole = (size_t)s->width * (size_t)s->height * 16 + 96; /* the most a part of this map can be */
+  int most_rows = want_rows > 0 ? want_rows : s->height;
+  size_t whole = (size_t)s->width * (size_t)most_rows * 16 + 96; /* the most such a part can be */
   daybake_status st = db_open_regular(path, 1, (long long)whole, &fd, &size, err);
   if (st != DAYBAKE_OK) return st;
   FILE *f = fdopen(fd, "rb");
@@ -162,10 +186,12 @@ daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, d
     fclose(f);
     return db_fail(err, DAYBAKE_E_FORMAT, "%s: not a staged sun-hours file", path);
   }
-  if (w != s->width || h < 1 || row0 < 0 || h > s->height - row0 || hk != (s->seconds != NULL) || ek != (s->energy != NULL)) {
+  if (w != s->width || h < 1 || row0 < 0 || h > s->height - row0 || (want_rows > 0 && h != want_rows) ||
+      hk != (s->seconds != NULL) || ek != (s->energy != NULL)) {
     fclose(f);
-    return db_fail(err, DAYBAKE_E_FORMAT, "%s: %d x %d rows from row %d (maps %d/%d) do not fit the %d x %d map (maps %d/%d)",
-                   path, w, h, row0, hk, ek, s->width, s->height, s->seconds != NULL, s->energy != NULL);
+    return db_fail(err, DAYBAKE_E_FORMAT, "%s: %d x %d rows from row %d (maps %d/%d) do not fit the %d x %d %s (maps %d/%d)",
+                   path, w, h, row0, hk, ek, s->width, want_rows > 0 ? want_rows : s->height,
+                   want_rows > 0 ? "strip" : "map", s->seconds != NULL, s->energy != NULL);
   }
   int64_t *arr[2] = {s->seconds, s->energy};
   unsigned char b8[8];
@@ -186,6 +212,10 @@ daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, d
   return DAYBAKE_OK;
 }
 
+daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, daybake_error *err) {
+  return add_partial_rows(s, path, row0, 0, err);
+}
+
 void sun_hours_free(sun_hours *s) {
   if (!s) return;
   mtx_destroy(&s->lock);
@@ -193,5 +223,95 @@ void sun_hours_free(sun_hours *s) {
   free(s->irradiation_path);
   free(s->seconds);
   free(s->energy);
+  free(s);
+}
+
+struct sun_hours_stream {
+  sun_hours *acc;                     /* one strip's sums, max_rows tall */
+  int width, height, y, rows;         /* y: the next row to write; rows: the strip's, 0 between strips */
+  float *px;                          /* a strip of one map as stored */
+  db_image_stream *out[2];            /* hours, irradiation; NULL when not kept */
+};
+
+daybake_status sun_hours_stream_open(const char *hours_path, const char *irradiation_path, int width, int height,
+                                     int max_rows, int has_holes, const daybake_raster_geo *geo, const char *span_text,
+                                     sun_hours_stream **out, daybake_error *err) {
+  *out = NULL;
+  if (width < 1 || height < 1 || max_rows < 1 || max_rows > height)
+    return db_fail(err, DAYBAKE_E_INTERNAL, "sun hours: strips of %d rows of a %d x %d map", max_rows, width, height);
+  sun_hours_stream *s = db_calloc(1, sizeof *s, err);
+  if (!s) return DAYBAKE_E_NOMEM;
+  s->width = width;
+  s->height = height;
+  daybake_status st = sun_hours_open(hours_path, irradiation_path, width, max_rows, &s->acc, err);
+  if (st == DAYBAKE_OK && !(s->px = db_alloc((size_t)width * (size_t)max_rows, sizeof(float), err)))
+    st = db_fail_prefix(err, DAYBAKE_E_NOMEM, "sun hours: a strip of %d rows: ", max_rows);
+  const char *paths[2] = {hours_path, irradiation_path};
+  for (int i = 0; st == DAYBAKE_OK && i < 2; i++) {
+    if (!paths[i]) continue;
+    daybake_raster_geo g;
+    db_image_attr attrs[4];
+    db_image im = map_image(width, height, has_holes, geo, &g, attrs, MAP_QUANTITY[i], MAP_UNIT_TEXT[i], span_text);
+    st = db_mkdir_parents(paths[i], err);
+    if (st == DAYBAKE_OK) st = db_image_stream_open(paths[i], &im, NULL, &s->out[i], err);
+  }
+  if (st != DAYBAKE_OK) {
+    sun_hours_stream_free(s);
+    return st;
+  }
+  *out = s;
+  return DAYBAKE_OK;
+}
+
+daybake_status sun_hours_strip_begin(sun_hours_stream *s, int row0, int rows, daybake_error *err) {
+  if (s->rows || row0 != s->y || rows < 1 || rows > s->acc->height || rows > s->height - row0)
+    return db_fail(err, DAYBAKE_E_INTERNAL, "sun hours: strip of rows %d+%d where row %d comes next (strips of at most %d)",
+                   row0, rows, s->y, s->acc->height);
+  size_t n = (size_t)s->width * (size_t)rows;
+  if (s->acc->seconds) memset(s->acc->seconds, 0, n * sizeof(int64_t));
+  if (s->acc->energy) memset(s->acc->energy, 0, n * sizeof(int64_t));
+  s->rows = rows;
+  return DAYBAKE_OK;
+}
+
+daybake_status sun_hours_strip_add(sun_hours_stream *s, const char *path, daybake_error *err) {
+  if (!s->rows) return db_fail(err, DAYBAKE_E_INTERNAL, "%s: added outside a strip", path);
+  return add_partial_rows(s->acc, path, 0, s->rows, err);
+}
+
+daybake_status sun_hours_strip_write(sun_hours_stream *s, const float *holes_h, daybake_error *err) {
+  if (!s->rows) return db_fail(err, DAYBAKE_E_INTERNAL, "sun hours: no strip to write");
+  size_t n = (size_t)s->width * (size_t)s->rows;
+  const int64_t *arr[2] = {s->acc->seconds, s->acc->energy};
+  for (int i = 0; i < 2; i++) {
+    if (!s->out[i]) continue;
+    to_float(arr[i], MAP_UNIT[i], holes_h, n, s->px);
+    daybake_status st = db_image_stream_rows(s->out[i], s->px, s->rows, err);
+    if (st != DAYBAKE_OK) return st;
+  }
+  s->y += s->rows;
+  s->rows = 0;
+  return DAYBAKE_OK;
+}
+
+daybake_status sun_hours_stream_commit(sun_hours_stream *s, daybake_error *err) {
+  if (s->y != s->height || s->rows)
+    return db_fail(err, DAYBAKE_E_INTERNAL, "sun hours: %d of %d rows written", s->y, s->height);
+  for (int i = 0; i < 2; i++) {
+    if (!s->out[i]) continue;
+    db_image_stream *o = s->out[i];
+    s->out[i] = NULL; /* commit frees it, whatever it returns */
+    daybake_status st = db_image_stream_commit(o, err);
+    if (st != DAYBAKE_OK) return st;
+  }
+  return DAYBAKE_OK;
+}
+
+void sun_hours_stream_free(sun_hours_stream *s) {
+  if (!s) return;
+  for (int i = 0; i < 2; i++)
+    if (s->out[i]) db_image_stream_discard(s->out[i]);
+  sun_hours_free(s->acc);
+  free(s->px);
   free(s);
 }

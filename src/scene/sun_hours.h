@@ -34,6 +34,24 @@ daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, d
 
 void sun_hours_free(sun_hours *s);
 
+/* The maps of a merge written strip by strip, so that only a strip's sums are held: open takes
+ * the whole map's size, whether it has holes (the NoData -9999 declared; sun_hours_write finds it
+ * from the samples), georeferencing and span; each strip (rows in order, top to bottom) gets the
+ * staged parts that cover it added (sun_hours_strip_add: every part's rows must be the strip's),
+ * then sun_hours_strip_write converts them as sun_hours_write does (holes_h: the strip's heights,
+ * NaN at holes, may be NULL) and appends them to both files. commit renames the files into place
+ * once every row is written; free discards what is not committed. The files are
+ * sun_hours_write's bytes. */
+typedef struct sun_hours_stream sun_hours_stream;
+daybake_status sun_hours_stream_open(const char *hours_path, const char *irradiation_path, int width, int height,
+                                     int max_rows, int has_holes, const daybake_raster_geo *geo, const char *span_text,
+                                     sun_hours_stream **out, daybake_error *err);
+daybake_status sun_hours_strip_begin(sun_hours_stream *s, int row0, int rows, daybake_error *err);
+daybake_status sun_hours_strip_add(sun_hours_stream *s, const char *path, daybake_error *err);
+daybake_status sun_hours_strip_write(sun_hours_stream *s, const float *holes_h, daybake_error *err);
+daybake_status sun_hours_stream_commit(sun_hours_stream *s, daybake_error *err);
+void sun_hours_stream_free(sun_hours_stream *s);
+
 /* Seconds frame i of the day's `count` frames stands for: half the time to each neighbour (the
  * trapezoid rule), so the weights of the day sum to its span (0 for a day of one frame). */
 double sun_hours_frame_weight(const daybake_sun_frame *frames, int count, int i);

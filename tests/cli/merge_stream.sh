@@ -3,7 +3,9 @@
 # merge's planned memory is below one frame's, and every file is the single-process bake's bytes.
 # GeoTIFF frames of a DEM with holes (and a mipmapped KTX2 fed by rows): every tile part declares
 # the whole map's NoData (0), also a part whose window has no hole, and the merge equals the whole
-# bake.
+# bake, its sun-hours and irradiation maps too (NoData -9999 at the holes). A merge of only those
+# maps (6 strips x 2 frame ranges, no holes) plans a strip of their sums, well below the whole
+# map's, and writes the whole bake's bytes.
 source "$(dirname "$0")/common.sh"
 t=$(scratch merge_stream)
 cd "$t"
@@ -48,7 +50,8 @@ PY
 gdal_translate -q crop.bin holes.tif
 geo=(--set terrain.heightmap="$t/holes.tif" --set terrain.nodata_mode=hole --set sun.step=180 --set light.method=reference
      --set output.images=frames/f_%04d.tif --set output.image_bits=16 --set output.texture_array=g.ktx2 --set output.mipmaps=true
-     --set output.texture_format=rgba8_srgb --set output.video=)
+     --set output.texture_format=rgba8_srgb --set output.video= --set output.sun_hours=hours.tif
+     --set output.irradiation=irr.tif)
 "$DAYBAKE_BIN" bake "${geo[@]}" --out gwhole --quiet 2>/dev/null
 "$DAYBAKE_BIN" plan "${geo[@]}" --tiles 3 --out gtiles > /dev/null 2>&1
 bash gtiles/jobs.txt 2>/dev/null
@@ -57,4 +60,24 @@ for f in gwhole/frames/*.tif gtiles/parts/*/frames/*.tif; do
 done
 "$DAYBAKE_BIN" merge gtiles --quiet
 same_bake gwhole gtiles
-echo "ok: strip-by-strip merge below one frame's memory ($planned of $frame MiB), same bytes; tile GeoTIFFs declare the map's NoData"
+for f in gtiles/hours.tif gtiles/irr.tif; do
+  gdalinfo "$f" | grep -q 'NoData Value=-9999$' || fail "$f declares no NoData -9999"
+done
+[ "$(gdallocationinfo -valonly gtiles/hours.tif 15 91)" = "-9999" ] || fail "a hole of the map is not NoData in hours.tif"
+
+# Only the sun-hours maps: the merge plans a strip of their sums (the whole map's would be
+# 384 x 384 x 16 bytes, 2.25 MiB).
+sunonly=(--set terrain.size=384 --set sun.step=180 --set light.method=reference --set output.images=frames/f_%04d.png
+         --set output.video= --set output.texture_array= --set output.sun_hours=hours.tif
+         --set output.irradiation=irr.tif)
+"$DAYBAKE_BIN" bake "${sunonly[@]}" --out swhole --quiet
+frames=$(grep -c '"index":' swhole/manifest.json)
+"$DAYBAKE_BIN" plan "${sunonly[@]}" --tiles 6 --frames-per-job $(((frames + 1) / 2)) --out stiles > /dev/null 2>&1
+[ "$(grep -c -- '--tile' stiles/jobs.txt)" -ge 12 ] || fail "the plan is not 6 strips x 2 ranges: $(cat stiles/jobs.txt)"
+bash stiles/jobs.txt
+"$DAYBAKE_BIN" merge stiles 2> smerge.txt || fail "merge: $(cat smerge.txt)"
+line=$(grep 'merge: 384 x 384 map in 6 strip(s); planned memory' smerge.txt) || fail "no planned memory: $(cat smerge.txt)"
+splanned=$(echo "$line" | sed 's/.*planned memory \([0-9.]*\) MiB.*/\1/')
+awk -v p="$splanned" 'BEGIN { exit !(p < 2.25 / 2) }' || fail "planned memory $splanned MiB is not well below the whole map's sums (2.25 MiB)"
+same_bake swhole stiles
+echo "ok: strip-by-strip merge below one frame's memory ($planned of $frame MiB), same bytes; tile GeoTIFFs declare the map's NoData; sun hours strip by strip ($splanned MiB planned)"
