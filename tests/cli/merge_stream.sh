@@ -64,6 +64,20 @@ for f in gtiles/hours.tif gtiles/irr.tif; do
   gdalinfo "$f" | grep -q 'NoData Value=-9999$' || fail "$f declares no NoData -9999"
 done
 [ "$(gdallocationinfo -valonly gtiles/hours.tif 15 91)" = "-9999" ] || fail "a hole of the map is not NoData in hours.tif"
+# The holes are read from the map again: a map changed since the parts (one hole fewer, the plan's
+# overview gone) is refused before anything is written.
+cp -r gtiles gchanged && rm -f gchanged/overview.bin gchanged/manifest.json gchanged/hours.tif gchanged/irr.tif
+python3 - <<'PY'
+import struct
+d = bytearray(open('crop.bin', 'rb').read())
+struct.pack_into('<i', d, 4 * (90 * 96 + 10), 1000)
+open('crop.bin', 'wb').write(d)
+PY
+gdal_translate -q crop.bin holes.tif
+if "$DAYBAKE_BIN" merge gchanged 2> changed.txt; then fail "merged the parts of another map"; fi
+grep -q 'terrain.heightmap: 96 x 96 samples with 39 holes, where the parts were baked from 96 x 96 with 40' changed.txt ||
+  fail "the changed map is not named: $(cat changed.txt)"
+[ ! -e gchanged/hours.tif ] && [ ! -e gchanged/manifest.json ] || fail "a refused merge wrote its outputs"
 
 # Only the sun-hours maps: the merge plans a strip of their sums (the whole map's would be
 # 384 x 384 x 16 bytes, 2.25 MiB).
