@@ -29,14 +29,16 @@ static void plan_usage(FILE *f) {
 }
 
 static void merge_usage(FILE *f) {
-  fputs("usage: daybake merge DIR [--out DIR] [--remove-staging] [--preset PRESET.ini [--set ...]]\n"
+  fputs("usage: daybake merge DIR [--out DIR] [--remove-staging] [--max-image-samples N]\n"
+        "                    [--preset PRESET.ini [--set ...]]\n"
         "\n"
         "Joins the parts of a planned bake (DIR/plan.json) into one bake: image sequence, video,\n"
         "texture arrays, sun hours and manifest.json, verified. A missing, failed or damaged part is\n"
         "named with the command that bakes it again, and nothing is written (exit 3).\n"
         "\n"
         "  --out DIR          write the merged bake there (default DIR)\n"
-        "  --remove-staging   delete the parts' staged lightmaps after a successful merge\n"
+        "  --remove-staging   delete the parts' staged lightmaps after a successful merge\n"        "  --max-image-samples N  largest frame or atlas written and verified, width x height\n"
+        "                     (default 268435456; frames are streamed, so this bounds time, not memory)\n"
         "  --preset, --set    the scene of parts baked without a plan (DIR then holds their\n"
         "                     manifests, or DIR/parts/*/ does)\n", f);
 }
@@ -144,6 +146,16 @@ int cmd_merge(int argc, char **argv) {
     if (!strcmp(a, "--help") || !strcmp(a, "-h")) { merge_usage(stdout); free(sets); return 0; }
     else if (!strcmp(a, "--remove-staging")) o.remove_staging = 1;
     else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
+    else if (!strcmp(a, "--max-image-samples")) {
+      double v = 0;
+      if (!val || cli_parse_double(val, &v) != 0 || v < 1 || v > 1e15) {
+        cli_error("merge: --max-image-samples: '%s' is not a positive count", val ? val : "");
+        rc = 2;
+      } else {
+        o.max_image_samples = (long long)v;
+        i++;
+      }
+    }
     else if (!strcmp(a, "--set") && val) { sets[nsets++] = val; i++; }
     else if ((!strcmp(a, "--out") || !strcmp(a, "--preset")) && val) { *(a[2] == 'o' ? &out : &preset) = val; i++; }
     else if (a[0] == '-' && a[1]) { cli_error("merge: unknown option or missing value '%s' (try daybake merge --help)", a); rc = 2; }

@@ -148,8 +148,8 @@ daybake_status write_images(const char *format_path, const char *write_path, OII
 
 // Errors a reader posts stay in its own error slot (in->geterror) or OIIO's per-thread one, which
 // is drained into our message: nothing is printed, no process-wide handler is installed.
-daybake_status read_images(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
-                           daybake_error *err) {
+daybake_status read_images(const char *path, int fd, long long max_samples, db_image_visitor visit,
+                           db_image_rows_visitor rows_visit, void *ctx, daybake_error *err) {
   std::unique_ptr<OIIO::ImageInput> in;
   if (fd >= 0) {
     in = OIIO::ImageInput::create(path);
@@ -181,14 +181,33 @@ daybake_status read_images(const char *path, int fd, long long max_samples, db_i
     im.width = spec.width;
     im.height = spec.height;
     im.channels = spec.nchannels;
-    size_t bytes = (size_t)spec.width * (size_t)spec.height * (size_t)spec.nchannels * db_pixel_type_size(im.type);
+    std::string name = spec.get_string_attribute("oiio:subimagename");
+    im.name = name.c_str();
+    size_t row_bytes = (size_t)spec.width * (size_t)spec.nchannels * db_pixel_type_size(im.type);
+    if (rows_visit) { /* a band of rows at a time: the memory of a band, not of the image */
+      long long band = row_bytes ? (long long)(DB_IMAGE_READ_BAND_BYTES / row_bytes) : 1;
+      if (band < 1) band = 1;
+      if (band > spec.height) band = spec.height > 0 ? spec.height : 1;
+      buf.resize(row_bytes > 0 ? row_bytes * (size_t)band : 1);
+      int stop = 0;
+      for (int y = 0; y < spec.height && !stop; y += (int)band) {
+        int rows = y + band <= spec.height ? (int)band : spec.height - y;
+        if (!in->read_scanlines(sub, 0, spec.y + y, spec.y + y + rows, 0, 0, spec.nchannels, spec.format, buf.data())) {
+          return fail(err, DAYBAKE_E_FORMAT, std::string(path) + ": cannot decode subimage " + std::to_string(sub) +
+                                                 ": " + in->geterror());
+        }
+        im.pixels = buf.data();
+        stop = rows_visit(ctx, sub, &im, y, rows);
+      }
+      if (stop) break;
+      continue;
+    }
+    size_t bytes = row_bytes * (size_t)spec.height;
     buf.resize(bytes ? bytes : 1);
     if (!in->read_image(sub, 0, 0, spec.nchannels, spec.format, buf.data())) {
       return fail(err, DAYBAKE_E_FORMAT, std::string(path) + ": cannot decode subimage " + std::to_string(sub) +
                                              ": " + in->geterror());
     }
-    std::string name = spec.get_string_attribute("oiio:subimagename");
-    im.name = name.c_str();
     im.pixels = buf.data();
     if (visit(ctx, sub, &im)) break;
   }
@@ -429,7 +448,18 @@ daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx
 daybake_status db_image_read_fd(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
                                 daybake_error *err) {
   try {
-    return read_images(path, fd, max_samples, visit, ctx, err);
+    return read_images(path, fd, max_samples, visit, nullptr, ctx, err);
+  } catch (const std::exception &e) {
+    return fail(err, DAYBAKE_E_IO, std::string(path) + ": OpenImageIO: " + e.what());
+  } catch (...) {
+    return fail(err, DAYBAKE_E_IO, std::string(path) + ": OpenImageIO: unknown exception");
+  }
+}
+
+daybake_status db_image_read_rows_fd(const char *path, int fd, long long max_samples, db_image_rows_visitor visit,
+                                    void *ctx, daybake_error *err) {
+  try {
+    return read_images(path, fd, max_samples, nullptr, visit, ctx, err);
   } catch (const std::exception &e) {
     return fail(err, DAYBAKE_E_IO, std::string(path) + ": OpenImageIO: " + e.what());
   } catch (...) {

@@ -62,6 +62,13 @@ daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx
  * extension. max_samples 0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT. */
 daybake_status db_image_read_fd(const char *path, int fd, long long max_samples, db_image_visitor visit, void *ctx,
                                 daybake_error *err);
+/* The same a band of rows at a time (about DB_IMAGE_READ_BAND_BYTES of stored pixels): `visit`
+ * gets each subimage's rows y0 .. y0 + rows - 1 in order (image->pixels holds just those rows),
+ * so reading a frame larger than memory holds one band. Return non-zero to stop. */
+#define DB_IMAGE_READ_BAND_BYTES (16u << 20)
+typedef int (*db_image_rows_visitor)(void *ctx, int subimage, const db_image *image, int y0, int rows);
+daybake_status db_image_read_rows_fd(const char *path, int fd, long long max_samples, db_image_rows_visitor visit,
+                                    void *ctx, daybake_error *err);
 
 /* One image as a (Geo)TIFF through GDAL's GTiff driver: deflate-compressed pixels in their type,
  * the attrs as GDAL metadata items (TIFFTAG_GDAL_METADATA, ':' in names as '_', since GDAL

@@ -87,9 +87,11 @@ void db_checksum_stream_free(db_checksum_stream *cs) {
 
 typedef struct file_hash { XXH3_state_t *st; } file_hash;
 
-static int hash_subimage(void *ctx, int subimage, const db_image *im) {
+static int hash_rows(void *ctx, int subimage, const db_image *im, int y0, int rows) {
+  (void)subimage;
+  (void)y0;
   file_hash *fh = ctx;
-  size_t count = (size_t)im->width * (size_t)im->height * (size_t)im->channels;
+  size_t count = (size_t)im->width * (size_t)rows * (size_t)im->channels;
   hash_update_le(fh->st, im->pixels, count, db_pixel_type_size(im->type));
   return 0;
 }
@@ -108,7 +110,7 @@ daybake_status db_checksum_image_file(const char *path, int nofollow, long long 
   fh.st = XXH3_createState();
   if (!fh.st) { close(fd); return db_fail(err, DAYBAKE_E_NOMEM, "%s: cannot allocate the hash state", path); }
   XXH3_128bits_reset(fh.st);
-  s = db_image_read_fd(path, fd, max_samples, hash_subimage, &fh, err);
+  s = db_image_read_rows_fd(path, fd, max_samples, hash_rows, &fh, err); /* a band in memory, not the frame */
   close(fd);
   if (s == DAYBAKE_OK) hash_hex(XXH3_128bits_digest(fh.st), hex);
   XXH3_freeState(fh.st);

@@ -991,10 +991,18 @@ daybake_status daybake_merge(const daybake_scene *scene, const char *dir, const 
     s = db_fail(err, DAYBAKE_E_MISMATCH, "%s: %d problem(s) with the parts; nothing was written", c.dir, c.nproblems);
   char out[PATH_MAX + 8];
   snprintf(out, sizeof out, "%s", opt.out_dir && *opt.out_dir ? opt.out_dir : c.dir);
+  long long limit = opt.max_image_samples > 0 ? opt.max_image_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
+  if (s == DAYBAKE_OK && (double)c.width * (double)c.height > (double)limit) /* before anything is written */
+    s = db_fail(err, DAYBAKE_E_INVALID, "%s: the merged frames would be %d x %d samples, more than the image size "
+                "limit of %lld (--max-image-samples; frames are streamed, so the limit bounds time, not memory)",
+                c.dir, c.width, c.height, limit);
   if (s == DAYBAKE_OK) s = write_merged(&c, out, frames, &geo, err);
   if (s == DAYBAKE_OK) {
     daybake_verify_report *vr = daybake_verify_report_create();
-    daybake_status vs = vr ? daybake_verify(res->manifest, vr, err) : db_fail(err, DAYBAKE_E_NOMEM, "verify: out of memory");
+    daybake_verify_options vo = {0};
+    vo.max_image_samples = opt.max_image_samples; /* the frames this merge was allowed to write */
+    daybake_status vs = vr ? daybake_verify_with(res->manifest, &vo, vr, err)
+                           : db_fail(err, DAYBAKE_E_NOMEM, "verify: out of memory");
     daybake_verify_report_free(vr);
     if (vs != DAYBAKE_OK) s = db_fail_prefix(err, vs, "the merged manifest does not verify: ");
   }

@@ -25,6 +25,11 @@ common=(--set terrain.size=384 --set sun.step=180 --set light.method=reference -
 "$DAYBAKE_BIN" bake "${common[@]}" --out whole --quiet
 "$DAYBAKE_BIN" plan "${common[@]}" --tiles 6 --out tiles > /dev/null 2>&1
 bash tiles/jobs.txt
+if "$DAYBAKE_BIN" merge tiles --out small --max-image-samples 100000 2> small.txt; then fail "a 384^2 merge under a 100000-sample limit was not refused"; fi
+grep -q 'more than the image size limit of 100000 (--max-image-samples' small.txt || fail "the refusal does not name the limit: $(cat small.txt)"
+[ ! -e small/manifest.json ] || fail "a refused merge wrote a manifest"
+"$DAYBAKE_BIN" merge tiles --out limit_ok --max-image-samples 147456 --quiet 2> ok.txt || fail "a merge at exactly its limit failed: $(cat ok.txt)"
+rm -rf limit_ok
 "$DAYBAKE_BIN" merge tiles 2> merge.txt || fail "merge: $(cat merge.txt)"
 line=$(grep 'merge: 384 x 384 map in 6 strip(s); planned memory' merge.txt) || fail "no planned memory: $(cat merge.txt)"
 echo "$line" | grep -q 'strip by strip' || fail "not merged strip by strip: $line"
