@@ -35,6 +35,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   daybake_terrain_options opt;
   daybake_terrain_options_default(&opt);
   opt.cell_size = 30.0;
+  /* A few hundred bytes of TIFF may declare up to the default limit (16384^2 samples), which a
+   * sanitized build decodes and converts for longer than libFuzzer's 30 s per input: the fuzzer is
+   * after parsing faults, so it runs at 4 M samples; the default limit's own refusals are tested by
+   * tests/cli/hostile_inputs.sh. */
+  opt.max_samples = 1LL << 22;
   daybake_heightmap hm;
   daybake_error err = {0};
   if (daybake_heightmap_load(path, &opt, &hm, &err) == DAYBAKE_OK) daybake_heightmap_free(&hm);
