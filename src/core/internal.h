@@ -126,6 +126,9 @@ int db_file_readable(const char *path);
 /* Growable string buffer, used for JSON and CSV output. */
 typedef struct db_buf { char *data; size_t len, cap; int failed; } db_buf;
 void db_buf_printf(db_buf *b, const char *fmt, ...) DB_PRINTF(2, 3);
+/* A formatted line (up to 1023 bytes) to an options struct's notice callback; nothing when it is
+ * NULL. */
+void db_notice(void (*notice)(void *user, const char *text), void *user, const char *fmt, ...) DB_PRINTF(3, 4);
 void db_buf_puts(db_buf *b, const char *s);
 /* 1 when s is well-formed UTF-8. */
 int db_utf8_valid(const char *s);

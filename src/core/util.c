@@ -207,3 +207,13 @@ int db_parse_decimal(const char *s, double *out) {
 }
 
 int daybake_parse_decimal(const char *text, double *out) { return text && out ? db_parse_decimal(text, out) : -1; }
+
+void db_notice(void (*notice)(void *user, const char *text), void *user, const char *fmt, ...) {
+  if (!notice) return;
+  char buf[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  notice(user, buf);
+}

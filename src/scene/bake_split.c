@@ -53,16 +53,6 @@ static void split_notice(void *user, const char *text) {
   if (c->part == 0 || !strncmp(text, "tile ", 5) || !strncmp(text, "warning", 7)) c->opt->notice(c->opt->user, text);
 }
 
-static void notice(const daybake_bake_options *opt, const char *fmt, ...) DB_PRINTF(2, 3);
-static void notice(const daybake_bake_options *opt, const char *fmt, ...) {
-  if (!opt->notice) return;
-  char buf[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  opt->notice(opt->user, buf);
-}
 
 static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw) {
   (void)st; (void)ftw;
@@ -101,7 +91,7 @@ daybake_status bake_split(const daybake_scene *scene, const daybake_bake_options
   double budget = scene->terrain.memory_budget;
   if (tp.tiles == 1) {
     terrain_overview_free(&tp.ov);
-    notice(&opt, "terrain.memory_budget: the whole map plans %.1f MiB, within the budget of %.1f MiB: baked whole",
+    db_notice(opt.notice, opt.user, "terrain.memory_budget: the whole map plans %.1f MiB, within the budget of %.1f MiB: baked whole",
            tp.whole_mib, budget);
     return bake_one(scene, &opt, NULL, result, err);
   }
@@ -118,7 +108,7 @@ daybake_status bake_split(const daybake_scene *scene, const daybake_bake_options
     return db_fail_prefix(err, s, "terrain.memory_budget: the whole map plans %.1f MiB, more than the budget of %.1f "
                           "MiB, and cannot be split: ", tp.whole_mib, budget);
   }
-  notice(&opt, "terrain.memory_budget: the whole %d x %d map plans %.1f MiB, more than the budget of %.1f MiB: baked "
+  db_notice(opt.notice, opt.user, "terrain.memory_budget: the whole %d x %d map plans %.1f MiB, more than the budget of %.1f MiB: baked "
          "as %d tiles of %d..%d rows (the largest part, tile %d, plans %.1f MiB for %d window rows), then merged",
          tp.width, tp.height, tp.whole_mib, budget, tp.tiles, tp.height / tp.tiles, (tp.height + tp.tiles - 1) / tp.tiles,
          tp.part_index, tp.part_mib, tp.part_rows);
@@ -196,8 +186,8 @@ daybake_status bake_split(const daybake_scene *scene, const daybake_bake_options
     snprintf(result->manifest, sizeof result->manifest, "%s", mr->manifest);
   }
   free(mr);
-  if (remove_tree(staging) != 0) notice(&opt, "warning: %s: could not remove the staging of the split bake", staging);
-  notice(&opt, "tiled bake: %d tiles merged into %s; peak memory %.1f MiB (the process's maximum resident set)",
+  if (remove_tree(staging) != 0) db_notice(opt.notice, opt.user, "warning: %s: could not remove the staging of the split bake", staging);
+  db_notice(opt.notice, opt.user, "tiled bake: %d tiles merged into %s; peak memory %.1f MiB (the process's maximum resident set)",
          tp.tiles, dir, peak_mib());
   return DAYBAKE_OK;
 }

@@ -20,16 +20,6 @@ static double now_s(void) {
   return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-static void notice(const daybake_frame_options *opt, const char *fmt, ...) DB_PRINTF(2, 3);
-static void notice(const daybake_frame_options *opt, const char *fmt, ...) {
-  if (!opt->notice) return;
-  char buf[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  opt->notice(opt->user, buf);
-}
 
 void daybake_frame_options_default(daybake_frame_options *opt) {
   memset(opt, 0, sizeof *opt);
@@ -69,7 +59,7 @@ static daybake_status make_tracer(daybake_frame_context *c, const daybake_frame_
       az[naz++] = db_wrap360(c->frames[i].pos.azimuth_deg - c->sc->terrain.north_offset);
   s = daybake_tracer_prepare(c->tracer, az, naz, err);
   free(az);
-  if (s == DAYBAKE_OK && *daybake_tracer_note(c->tracer)) notice(opt, "%s", daybake_tracer_note(c->tracer));
+  if (s == DAYBAKE_OK && *daybake_tracer_note(c->tracer)) db_notice(opt->notice, opt->user, "%s", daybake_tracer_note(c->tracer));
   return s;
 }
 
@@ -107,7 +97,7 @@ static daybake_status tile_window(daybake_frame_context *c, const daybake_frame_
   if (s != DAYBAKE_OK) return s;
   int rows = c->w1 - c->w0, W = c->ov.width, in_flight;
   double mib = planned_mib(c, bake_threads, W, rows, c->tile.rows, 1, &in_flight);
-  notice(opt, "tile %d/%d: rows %d..%d of %d; window rows %d..%d (halo %d north, %d south%s%s); terrain %s; "
+  db_notice(opt->notice, opt->user, "tile %d/%d: rows %d..%d of %d; window rows %d..%d (halo %d north, %d south%s%s); terrain %s; "
          "overview %s; planned memory %.1f MiB", c->tile.index, c->tile.count, c->tile.row0,
          c->tile.row0 + c->tile.rows - 1, c->ov.height, c->w0, c->w1 - 1, c->tile.row0 - c->w0,
          c->w1 - c->tile.row0 - c->tile.rows, worst >= 0 ? ", widest for frame " : "",
@@ -154,7 +144,7 @@ static daybake_status context_head(daybake_frame_context *c, const daybake_scene
   char warning[512];
   s = scene_sun_frames(c->sc, opt->max_frames, &c->frames, &c->nframes, warning, sizeof warning, err);
   if (s != DAYBAKE_OK) return s;
-  if (warning[0]) notice(opt, "warning: %s", warning);
+  if (warning[0]) db_notice(opt->notice, opt->user, "warning: %s", warning);
   if (c->nframes < 1) return db_fail(err, DAYBAKE_E_INVALID, "sun: the span yields no frames");
   c->first = opt->first_frame;
   c->last = opt->last_frame;
@@ -191,11 +181,11 @@ static daybake_status context_init(daybake_frame_context *c, const daybake_scene
   }
   scene_models *m = &c->models;
   scene_decide_models(c->sc, frame_context_map(c), c->frames, c->nframes, m);
-  notice(opt, "refraction %s: %s", m->refraction ? "on" : "off", m->refraction_why);
-  notice(opt, "curvature %s: %s", m->curvature ? "on" : "off", m->curvature_why);
-  notice(opt, "soft shadows %s: %s", m->soft ? "on" : "off", m->soft_why);
-  notice(opt, "atmosphere %s: %s", m->atmosphere ? "on" : "off", m->atmosphere_why);
-  notice(opt, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
+  db_notice(opt->notice, opt->user, "refraction %s: %s", m->refraction ? "on" : "off", m->refraction_why);
+  db_notice(opt->notice, opt->user, "curvature %s: %s", m->curvature ? "on" : "off", m->curvature_why);
+  db_notice(opt->notice, opt->user, "soft shadows %s: %s", m->soft ? "on" : "off", m->soft_why);
+  db_notice(opt->notice, opt->user, "atmosphere %s: %s", m->atmosphere ? "on" : "off", m->atmosphere_why);
+  db_notice(opt->notice, opt->user, "sky light %s: %s", m->sky_svf ? "svf" : "constant", m->sky_why);
   if (!(c->models_json = scene_models_json(m))) return db_fail(err, DAYBAKE_E_NOMEM, "models: out of memory");
   if (c->tile.count && (s = tile_window(c, opt, part->bake_threads, overview_from, err)) != DAYBAKE_OK) return s;
   c->slope_only = opt->slope_only != 0;

@@ -716,16 +716,6 @@ static double planned_bytes(const merge_ctx *c, int by_rows, int nsinks, int col
   return bytes;
 }
 
-static void notice(const merge_ctx *c, const char *fmt, ...) DB_PRINTF(2, 3);
-static void notice(const merge_ctx *c, const char *fmt, ...) {
-  if (!c->opt->notice) return;
-  char buf[512];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  c->opt->notice(c->opt->user, buf);
-}
 
 /* 1 when the sun-hours maps mark holes (NoData): the map has holes kept as holes, as the parts'
  * manifests say. */
@@ -841,7 +831,7 @@ static daybake_status write_merged(merge_ctx *c, const char *out, const daybake_
     double frame, bytes = planned_bytes(c, by_rows, nsinks, cols, rows, have_ov ? &hole_ov : NULL, &frame);
     c->res->planned_bytes = (long long)bytes;
     c->res->frame_bytes = (long long)frame;
-    notice(c, "merge: %d x %d map in %d strip(s); planned memory %.2f MiB (one frame %.2f MiB; %s)", c->width, c->height,
+    db_notice(c->opt->notice, c->opt->user, "merge: %d x %d map in %d strip(s); planned memory %.2f MiB (one frame %.2f MiB; %s)", c->width, c->height,
            c->tiles, bytes / 1048576.0, frame / 1048576.0,
            nsinks > 0 && !by_rows ? "whole frames for an output that takes no rows"
            : c->tiles > 1 ? "strip by strip" : "frames copied");
@@ -1010,7 +1000,7 @@ daybake_status daybake_merge(const daybake_scene *scene, const char *dir, const 
   struct rusage ru;
   if (s == DAYBAKE_OK && getrusage(RUSAGE_SELF, &ru) == 0) {
     res->peak_bytes = (long long)ru.ru_maxrss * 1024;
-    notice(&c, "merge: peak memory %.1f MiB (the process's maximum resident set)", ru.ru_maxrss / 1024.0);
+    db_notice(c.opt->notice, c.opt->user, "merge: peak memory %.1f MiB (the process's maximum resident set)", ru.ru_maxrss / 1024.0);
   }
   free(frames);
   scene_geo_free(&geo);
