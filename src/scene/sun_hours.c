@@ -168,13 +168,12 @@ daybake_status sun_hours_write_partial(const sun_hours *s, int row0, int rows, c
   return st;
 }
 
-/* Adds the staged part at path into the kept arrays at rows row0..; want_rows > 0: the part must
- * hold exactly that many rows. */
+/* Adds the staged part at path into the kept arrays at rows row0..; the part must hold exactly
+ * want_rows rows. */
 static daybake_status add_partial_rows(sun_hours *s, const char *path, int row0, int want_rows, daybake_error *err) {
   int fd;
   long long size;
-  int most_rows = want_rows > 0 ? want_rows : s->height;
-  size_t whole = (size_t)s->width * (size_t)most_rows * 16 + 96; /* the most such a part can be */
+  size_t whole = (size_t)s->width * (size_t)want_rows * 16 + 96; /* the most such a part can be */
   daybake_status st = db_open_regular(path, 1, (long long)whole, &fd, &size, err);
   if (st != DAYBAKE_OK) return st;
   FILE *f = fdopen(fd, "rb");
@@ -186,12 +185,11 @@ static daybake_status add_partial_rows(sun_hours *s, const char *path, int row0,
     fclose(f);
     return db_fail(err, DAYBAKE_E_FORMAT, "%s: not a staged sun-hours file", path);
   }
-  if (w != s->width || h < 1 || row0 < 0 || h > s->height - row0 || (want_rows > 0 && h != want_rows) ||
+  if (w != s->width || h < 1 || row0 < 0 || h > s->height - row0 || h != want_rows ||
       hk != (s->seconds != NULL) || ek != (s->energy != NULL)) {
     fclose(f);
-    return db_fail(err, DAYBAKE_E_FORMAT, "%s: %d x %d rows from row %d (maps %d/%d) do not fit the %d x %d %s (maps %d/%d)",
-                   path, w, h, row0, hk, ek, s->width, want_rows > 0 ? want_rows : s->height,
-                   want_rows > 0 ? "strip" : "map", s->seconds != NULL, s->energy != NULL);
+    return db_fail(err, DAYBAKE_E_FORMAT, "%s: %d x %d rows from row %d (maps %d/%d) do not fit the %d x %d strip (maps %d/%d)",
+                   path, w, h, row0, hk, ek, s->width, want_rows, s->seconds != NULL, s->energy != NULL);
   }
   int64_t *arr[2] = {s->seconds, s->energy};
   unsigned char b8[8];
@@ -210,10 +208,6 @@ static daybake_status add_partial_rows(sun_hours *s, const char *path, int row0,
   fclose(f);
   if (extra) return db_fail(err, DAYBAKE_E_FORMAT, "%s: longer than its header says", path);
   return DAYBAKE_OK;
-}
-
-daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, daybake_error *err) {
-  return add_partial_rows(s, path, row0, 0, err);
 }
 
 void sun_hours_free(sun_hours *s) {

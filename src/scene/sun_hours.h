@@ -29,8 +29,6 @@ daybake_status sun_hours_write(sun_hours *s, const float *holes_h, const daybake
  * whole day's integers exactly. The file is "DAYBAKE-SUNHOURS 1 WIDTH ROWS HOURS IRRADIATION\n"
  * then the kept int64 arrays, little-endian, row-major; written atomically. */
 daybake_status sun_hours_write_partial(const sun_hours *s, int row0, int rows, const char *path, daybake_error *err);
-/* Adds a staged part's sums into s at rows row0..row0+its height; its width and maps must match. */
-daybake_status sun_hours_add_partial(sun_hours *s, const char *path, int row0, daybake_error *err);
 
 void sun_hours_free(sun_hours *s);
 
