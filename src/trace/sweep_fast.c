@@ -68,9 +68,9 @@ static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) 
   (void)opt;
   size_t n = (size_t)(width > height ? width : height);
   /* transposed heights, block maxima, the NaN line; per frame 11 padded lines (ring of (H, D),
-   * accumulators, result) and the column ring of x-major frames */
+   * accumulators, result), the marginal list and the column ring of x-major frames */
   return (size_t)width * (size_t)height * sizeof(float) + surf_blockmax_bytes(width, height) + n * sizeof(float) +
-         (11 * (n + 10) + SF_TILE * n) * sizeof(float); /* lines padded by K + 4 = 5 a side */
+         (11 * (n + 10) + SF_TILE * n) * sizeof(float) + n * sizeof(int); /* lines padded by K + 4 = 5 a side */
 }
 
 /* The marginal band's scale for this map: r = (mean |second difference|) / (mean |first
@@ -305,8 +305,7 @@ static inline void sf_finish(const sf_frame *f, float z0, float best, float bu, 
 #define SFL_MANDNOT _mm_andnot_ps
 #define SFL_SEL(m, a, b) _mm_or_ps(_mm_and_ps((m), (a)), _mm_andnot_ps((m), (b)))
 #define SFL_ONES(m, one) _mm_and_ps((m), (one))
-#define SFL_MZERO _mm_setzero_ps
-#define SFL_ANY(m) (_mm_movemask_ps(m) != 0)
+#define SFL_BITS(m) ((unsigned)_mm_movemask_ps(m))
 #include "trace/sweep_fast_line.h"
 
 #if defined(__GNUC__) && defined(__x86_64__)
@@ -334,8 +333,7 @@ static inline void sf_finish(const sf_frame *f, float z0, float best, float bu, 
 #define SFL_MANDNOT _mm256_andnot_ps
 #define SFL_SEL(m, a, b) _mm256_blendv_ps((b), (a), (m))
 #define SFL_ONES(m, one) _mm256_and_ps((m), (one))
-#define SFL_MZERO _mm256_setzero_ps
-#define SFL_ANY(m) (_mm256_movemask_ps(m) != 0)
+#define SFL_BITS(m) ((unsigned)_mm256_movemask_ps(m))
 #include "trace/sweep_fast_line.h"
 
 #define SFL_NAME sf_line_avx512
@@ -360,8 +358,7 @@ static inline void sf_finish(const sf_frame *f, float z0, float best, float bu, 
 #define SFL_MANDNOT(a, b) ((__mmask16)(~(a) & (b)))
 #define SFL_SEL(m, a, b) _mm512_mask_blend_ps((m), (b), (a))
 #define SFL_ONES(m, one) _mm512_maskz_mov_ps((m), (one))
-#define SFL_MZERO() ((__mmask16)0)
-#define SFL_ANY(m) ((m) != 0)
+#define SFL_BITS(m) ((unsigned)(m))
 #include "trace/sweep_fast_line.h"
 #endif
 #endif
@@ -442,7 +439,8 @@ typedef struct sf_ctx {
   const float *heights; /* the rows (y-major) or the transposed heights (x-major) */
   float *Hr[SF_NEAR_STEPS * 4 + 1], *Dr[SF_NEAR_STEPS * 4 + 1]; /* nslot rings of (H, D) */
   float *none_h, *zero_d;           /* the line before the first: no surface, D = 0 */
-  float *Vs, *Bv, *Bu, *Bs, *M;     /* scratch visibility; near best, where, slope; marginal flags */
+  float *Vs, *Bv, *Bu, *Bs, *M;     /* scratch visibility; near best, where, slope; marginal flags (scalar paths) */
+  int *mlist;                       /* marginal samples, each chunk's at mlist + n_begin */
   float *buf, *ring, *visibility;
 } sf_ctx;
 
@@ -481,9 +479,11 @@ static daybake_status sf_buffers_alloc(sf_ctx *cx, daybake_error *err) {
   cx->M = cx->Bs + stride;
   cx->zero_d = cx->M + stride;
   for (int n = -pad; n < cx->nn + pad; n++) { cx->none_h[n] = SF_NONE; cx->zero_d[n] = 0.0f; }
+  cx->mlist = db_alloc((size_t)cx->nn, sizeof(int), err);
+  if (!cx->mlist) { free(cx->buf); return DAYBAKE_E_NOMEM; }
   /* x-major: the last SF_TILE output columns (see sf_ring_flush). */
   cx->ring = cx->g.x_major ? db_alloc((size_t)SF_TILE * (size_t)cx->nn, sizeof(float), err) : NULL;
-  if (cx->g.x_major && !cx->ring) { free(cx->buf); return DAYBAKE_E_NOMEM; }
+  if (cx->g.x_major && !cx->ring) { free(cx->buf); free(cx->mlist); return DAYBAKE_E_NOMEM; }
   return DAYBAKE_OK;
 }
 
@@ -590,8 +590,9 @@ static void sf_line_edges(const sf_ctx *cx, const sf_line *ln, int a, int b) {
 }
 
 /* The interior through the widest vector kernel that applies (hard shadows, one near piece);
- * returns where the scalar loop takes over, and sets *any_marginal for [v_lo, that). */
-static int sf_line_vector(const sf_ctx *cx, const sf_line *ln, int v_lo, int v_hi, int *any_marginal) {
+ * returns where the scalar loop takes over, and appends the marginal samples of [v_lo, that) to
+ * ml[*mc ...]. */
+static int sf_line_vector(const sf_ctx *cx, const sf_line *ln, int v_lo, int v_hi, int *ml, int *mc) {
   int v_from = v_lo;
 #ifdef SF_VEC
   const sf_frame *fr = &cx->fr;
@@ -599,17 +600,14 @@ static int sf_line_vector(const sf_ctx *cx, const sf_line *ln, int v_lo, int v_h
     const float *L0 = ln->Ls[0], *L1 = ln->Ls[1], *Hp = ln->Hp + fr->o, *Dp = ln->Dp + fr->o;
 #ifdef SF_WIDE
     if (cx->isa >= 3)
-      v_from = sf_line_avx512(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, cx->M,
-                              any_marginal);
+      v_from = sf_line_avx512(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ml, mc);
     if (cx->isa >= 2)
-      v_from = sf_line_avx2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, cx->M,
-                            any_marginal);
+      v_from = sf_line_avx2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ml, mc);
 #endif
-    v_from = sf_line_sse2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, cx->M,
-                          any_marginal);
+    v_from = sf_line_sse2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ml, mc);
   }
 #else
-  (void)cx; (void)ln; (void)v_hi; (void)any_marginal;
+  (void)cx; (void)ln; (void)v_hi; (void)ml; (void)mc;
 #endif
   return v_from;
 }
@@ -664,21 +662,12 @@ static void sf_line_scalar(const sf_ctx *cx, const sf_line *ln, int v_from, int 
               &ln->Dc[n], &ln->V[n], &bs[n], &cx->M[n]);
 }
 
-/* Exact walks (surface.c) of the marginal samples of [n_begin, n_end), which bound H by their
- * answer. Called only where some sample of the chunk fell in the band: at high suns most lines
- * have none. */
-static void sf_line_walks(const sf_ctx *cx, const sf_line *ln, int n_begin, int n_end) {
-  const float *M = cx->M, *L0 = ln->Ls[0];
-  for (int n = n_begin; n < n_end; n++) {
-    /* Marginal samples are rare (a few per line at high suns): skip 8 flags (0.0f or 1.0f) at a
-     * time by their bits. */
-    if (n + 8 <= n_end) {
-      uint32_t w[8], any = 0;
-      memcpy(w, M + n, sizeof w);
-      for (int q = 0; q < 8; q++) any |= w[q];
-      if (!any) { n += 7; continue; }
-    }
-    if (!(M[n] > 0.0f)) continue;
+/* Exact walks (surface.c) of the marginal samples ml[0 .. count), which bound H by their answer.
+ * Each walk reads the heights and writes only its own sample, so the order does not matter. */
+static void sf_line_walks(const sf_ctx *cx, const sf_line *ln, const int *ml, int count) {
+  const float *L0 = ln->Ls[0];
+  for (int q = 0; q < count; q++) {
+    const int n = ml[q];
     surf_ray r;
     int ii = cx->g.x_major ? (int)ln->mv : n, jj = cx->g.x_major ? n : (int)ln->mv;
     surf_ray_init(&r, cx->hm, cx->sun->east, cx->sun->south, cx->sun->tan_el, cx->opt->earth_radius_eff_m, ii, jj);
@@ -688,6 +677,13 @@ static void sf_line_walks(const sf_ctx *cx, const sf_line *ln, int n_begin, int 
     if (blocked) { if (!(ln->Hc[n] > z0)) ln->Hc[n] = nextafterf(z0, INFINITY); }
     else if (ln->Hc[n] > z0) ln->Hc[n] = z0;
   }
+}
+
+/* Appends the samples of [a, b) that the scalar paths flagged in M. */
+static int sf_marginal_scan(const float *M, int a, int b, int *ml, int mc) {
+  for (int n = a; n < b; n++)
+    if (M[n] > 0.0f) ml[mc++] = n;
+  return mc;
 }
 
 /* Soft shadows: the visible fraction of the sun's disk from the horizon slope. */
@@ -708,16 +704,16 @@ static void sf_chunk_line(const sf_ctx *cx, sf_chunk *cc, long k) {
   const int n_begin = cc->n_begin, n_end = cc->n_end, v_lo = cc->v_lo, v_hi = cc->v_hi;
   sf_line_edges(cx, &ln, n_begin, v_lo);
   sf_line_edges(cx, &ln, v_hi, n_end);
-  int any_marginal = 0;
-  const int v_done = sf_line_vector(cx, &ln, v_lo, v_hi, &any_marginal); /* [v_lo, v_done) told any_marginal */
-  sf_line_scalar(cx, &ln, v_done, v_hi);
+  /* The chunk's marginal samples: its own stretch of the list (n_end - n_begin at most), filled
+   * by the kernels and, for the samples the scalar paths did, from their flags. */
   const int checks = ln.in_map && !cx->soft && cx->fr.tau_b >= 0;
-  if (checks)
-    for (int n = n_begin; n < n_end && !any_marginal; n++) {
-      if (n == v_lo) n = v_done;
-      if (n < n_end && cx->M[n] > 0.0f) any_marginal = 1;
-    }
-  if (checks && any_marginal) sf_line_walks(cx, &ln, n_begin, n_end);
+  int *ml = cx->mlist + n_begin, mc = checks ? sf_marginal_scan(cx->M, n_begin, v_lo, ml, 0) : 0;
+  const int v_done = sf_line_vector(cx, &ln, v_lo, v_hi, ml, &mc);
+  sf_line_scalar(cx, &ln, v_done, v_hi);
+  if (checks) {
+    mc = sf_marginal_scan(cx->M, v_done, n_end, ml, mc);
+    if (mc > 0) sf_line_walks(cx, &ln, ml, mc);
+  }
   if (ln.in_map && cx->soft) sf_line_soft(cx, &ln, n_begin, n_end);
   cc->next = k + 1;
 }
@@ -829,6 +825,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
     sweep_sync_free(&sync);
   }
   free(cx.buf);
+  free(cx.mlist);
   free(cx.ring);
   return s == DAYBAKE_OK ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
 }

@@ -7,14 +7,16 @@
  * type), SFL_M (lane mask type), SFL_N (lanes), the arithmetic SFL_SET1, SFL_LOAD, SFL_STORE,
  * SFL_ADD, SFL_SUB, SFL_MUL, SFL_DIV, SFL_ABS, SFL_ZERO, the comparisons SFL_LT, SFL_GT, SFL_ORD
  * (both operands not NaN) giving masks, and on masks SFL_MAND, SFL_MOR, SFL_MANDNOT (~a & b),
- * SFL_SEL(m, a, b) (a where m), SFL_ONES(m, one) (one where m, else 0), SFL_MZERO, SFL_ANY (any lane
- * set). The macros are undefined again at the end. */
+ * SFL_SEL(m, a, b) (a where m), SFL_ONES(m, one) (one where m, else 0), SFL_BITS (the lanes set, as
+ * the bits of an unsigned int, lane 0 lowest). The macros are undefined again at the end. */
 
-/* Processes samples [n0, n0 + SFL_N * k) of one line and returns where it stopped; *marginal is
- * set when any processed sample needs an exact walk. */
+/* Processes samples [n0, n0 + SFL_N * k) of one line and returns where it stopped; the samples
+ * that need an exact walk are appended to mlist[*mcount ...] in ascending order. (A list rather
+ * than a flag per sample: a line has a few marginal samples among thousands, and storing and then
+ * scanning a flag for each cost more than the rare appends.) */
 SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, const float *za,
                              const float *zb, const float *zab, const float *hp, const float *dp,
-                             float *Ho, float *Do, float *Vo, float *Mo, int *marginal) {
+                             float *Ho, float *Do, float *Vo, int *mlist, int *mcount) {
   const SFL_V tt = SFL_SET1(f->tt), rise = SFL_SET1(f->rise), curv = SFL_SET1(f->curv);
   const SFL_V none = SFL_SET1(SF_NONE), none_below = SFL_SET1(SF_NONE_BELOW), zero = SFL_ZERO();
   const SFL_V one = SFL_SET1(1.0f), two = SFL_SET1(2.0f), mone = SFL_SET1(-1.0f);
@@ -23,8 +25,7 @@ SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, 
   const SFL_V far_rise = SFL_SET1(f->far_rise), fca = SFL_SET1(f->far_curv_a), fcb = SFL_SET1(f->far_curv_b);
   const SFL_V ta = SFL_SET1(f->tau_a), tb = SFL_SET1(f->tau_b), tc = SFL_SET1(f->tau_c), dfar = SFL_SET1(f->d_far);
   const SFL_V kk = SFL_SET1((float)f->K);
-  SFL_M any = SFL_MZERO();
-  int n = n0;
+  int n = n0, mc = *mcount;
   for (; n + SFL_N <= n1; n += SFL_N) {
     const SFL_V Z = SFL_LOAD(z + n), ZA = SFL_LOAD(za + n), ZB = SFL_LOAD(zb + n), ZAB = SFL_LOAD(zab + n);
     const SFL_V A = SFL_SUB(ZA, Z), B = SFL_SUB(ZB, Z);
@@ -68,10 +69,13 @@ SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, 
     const SFL_V margin = SFL_ADD(SFL_ADD(SFL_MUL(ta, spread), SFL_MUL(tc, bend)), tb);
     const SFL_V gap = SFL_ABS(SFL_SUB(far, Z));
     const SFL_M mk = SFL_MANDNOT(nsh, SFL_MAND(zok, SFL_LT(gap, margin)));
-    any = SFL_MOR(any, mk);
-    SFL_STORE(Mo + n, SFL_ONES(mk, one));
+    unsigned bits = SFL_BITS(mk);
+    while (bits) {
+      mlist[mc++] = n + __builtin_ctz(bits);
+      bits &= bits - 1;
+    }
   }
-  if (SFL_ANY(any)) *marginal = 1;
+  *mcount = mc;
   return n;
 }
 
@@ -93,9 +97,8 @@ SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, 
 #undef SFL_MANDNOT
 #undef SFL_SEL
 #undef SFL_ONES
-#undef SFL_MZERO
 #undef SFL_LT
 #undef SFL_GT
 #undef SFL_ORD
 #undef SFL_ZERO
-#undef SFL_ANY
+#undef SFL_BITS
