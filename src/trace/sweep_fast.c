@@ -26,7 +26,8 @@
  * the heights kept by the tracer (4 bytes per sample) and keeps its last SF_TILE columns in a ring
  * that is written out in transposed 4 x 4 blocks; y-major frames write their rows in place.
  * Parallel: threads own chunks of each line and wait only for their neighbours (sweep_sync.h:
- * a short spin, then asleep); a thread that has slept over a millisecond in all takes the rest of
+ * a short spin, then asleep), which read only a few samples at each end of a chunk: a line is
+ * handed over once those are final, before the chunk's other walks (sf_chunk_line); a thread that has slept over a millisecond in all takes the rest of
  * the frame over alone, so that other work on the machine costs one hand-over, not one per line.
  * Every sample depends only on the previous line, so the bytes do not depend on the threads.
  * Edges: clamp and wrap start the sweep beyond the sun-side edge (as sweep.c does) and map minor
@@ -695,9 +696,20 @@ static void sf_line_soft(const sf_ctx *cx, const sf_line *ln, int n_begin, int n
   }
 }
 
+/* Samples at each end of a chunk that the neighbouring chunks read on the next line: sample n
+ * reads n + o - 1 .. n + o + 2 of the line before, o = floor(t) in -1 .. 1 (SF_NEAR_STEPS 1), so
+ * a neighbour reaches at most 2 samples into a chunk from its end and 3 from its start (wrap
+ * included: the edge path folds those indices onto the other end's chunk). */
+#define SF_GUARD 4
+
 /* Chunk cc of line k: near field and far field of every sample, then the walks of the marginal
- * ones (hard) or the disk fraction (soft). */
-static void sf_chunk_line(const sf_ctx *cx, sf_chunk *cc, long k) {
+ * ones (hard) or the disk fraction (soft). With sync, the line is published to the neighbours
+ * (sweep_sync_publish) once the samples they read are final: after the walks in the chunk's
+ * first and last SF_GUARD samples, before the others. A neighbour then starts its next line
+ * while this thread walks, so that the walks, a few microseconds each and unevenly spread over
+ * the chunks, are no longer waited for line by line. The later walks touch only their own samples
+ * of this line, which no other thread reads or writes before this thread publishes the next. */
+static void sf_chunk_line(const sf_ctx *cx, sf_chunk *cc, long k, sweep_sync *sync, int me) {
   sf_line ln;
   sf_line_init(cx, k, &ln);
   sf_line_target(cx, cc, &ln);
@@ -710,10 +722,17 @@ static void sf_chunk_line(const sf_ctx *cx, sf_chunk *cc, long k) {
   int *ml = cx->mlist + n_begin, mc = checks ? sf_marginal_scan(cx->M, n_begin, v_lo, ml, 0) : 0;
   const int v_done = sf_line_vector(cx, &ln, v_lo, v_hi, ml, &mc);
   sf_line_scalar(cx, &ln, v_done, v_hi);
+  int a = 0, b = 0; /* ml is ascending: [0, a) and [b, mc) lie in the guard zones */
   if (checks) {
     mc = sf_marginal_scan(cx->M, v_done, n_end, ml, mc);
-    if (mc > 0) sf_line_walks(cx, &ln, ml, mc);
+    while (a < mc && ml[a] < n_begin + SF_GUARD) a++;
+    b = mc;
+    while (b > a && ml[b - 1] >= n_end - SF_GUARD) b--;
+    sf_line_walks(cx, &ln, ml, a);
+    sf_line_walks(cx, &ln, ml + b, mc - b);
   }
+  if (sync) sweep_sync_publish(sync, me, k);
+  if (checks) sf_line_walks(cx, &ln, ml + a, b - a);
   if (ln.in_map && cx->soft) sf_line_soft(cx, &ln, n_begin, n_end);
   cc->next = k + 1;
 }
@@ -756,8 +775,7 @@ static void sf_thread(const sf_ctx *cx, sf_chunk *chunks, int T, sweep_sync *syn
       c = sc;
       k = sline;
     }
-    sf_chunk_line(cx, &chunks[c], k);
-    if (!solo) sweep_sync_publish(sync, me, k);
+    sf_chunk_line(cx, &chunks[c], k, solo ? NULL : sync, me);
   }
   for (int q = solo ? 0 : me; q < (solo ? T : me + 1); q++) {
     sf_chunk *cq = &chunks[q];
