@@ -663,10 +663,30 @@ static void sf_line_scalar(const sf_ctx *cx, const sf_line *ln, int v_from, int 
               &ln->Dc[n], &ln->V[n], &bs[n], &cx->M[n]);
 }
 
+/* Major steps of a walk's start whose rows sf_line_walks asks for ahead (three rows each): a
+ * walk runs about 30 cells; one-thread frames of Jacksboro 4096^2 at 20 degrees took 8-9% less
+ * CPU with 3, 10-12% with 8, 14-16% with 16, no more with 32. */
+#define SF_WALK_PREFETCH 16
+
 /* Exact walks (surface.c) of the marginal samples ml[0 .. count), which bound H by their answer.
  * Each walk reads the heights and writes only its own sample, so the order does not matter. */
 static void sf_line_walks(const sf_ctx *cx, const sf_line *ln, const int *ml, int count) {
   const float *L0 = ln->Ls[0];
+  /* A walk's first cells lie in the map rows around its sample, which the kernels did not read
+   * (x-major frames read the transposed copy) and which on a map over the last-level cache are
+   * misses: ask for all of them before the first walk, so that they overlap instead of each
+   * walk waiting for its own. Cache only; no value changes. */
+  const daybake_heightmap *hm = cx->hm;
+  for (int q = 0; q < count; q++) {
+    const long mv = ln->mv, n = ml[q];
+    for (int s = 0; s < SF_WALK_PREFETCH; s++) {
+      const long m = mv + (long)cx->g.sa * s, nm = n + (long)sweep_floor(cx->g.t * s);
+      const long i = cx->g.x_major ? m : nm, j = cx->g.x_major ? nm : m;
+      for (long jj = j - 1; jj <= j + 1; jj++)
+        if (i >= 0 && i < hm->width && jj >= 0 && jj < hm->height)
+          __builtin_prefetch(hm->h + (size_t)jj * (size_t)hm->width + (size_t)i);
+    }
+  }
   for (int q = 0; q < count; q++) {
     const int n = ml[q];
     surf_ray r;
