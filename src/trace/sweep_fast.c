@@ -520,6 +520,7 @@ typedef struct sf_line {
   long k, mv;
   int in_map, have_far;
   const float *Ls[SF_NEAR_STEPS * 4 + 1];
+  const float *Lnext; /* the next line's own heights (asked for ahead by the kernels), or Ls[0] */
   float *Hc, *Dc, *V;
   const float *Hp, *Dp;
 } sf_line;
@@ -534,6 +535,8 @@ static void sf_line_init(const sf_ctx *cx, long k, sf_line *ln) {
     int mi = ms < INT32_MIN / 2 || ms > INT32_MAX / 2 ? -1 : sweep_edge_index((int)ms, cx->nm, cx->edge);
     ln->Ls[s] = mi >= 0 ? cx->heights + (size_t)mi * (size_t)cx->nn : cx->st->nanline;
   }
+  const long mn = ln->mv - (long)cx->g.sa;
+  ln->Lnext = mn >= 0 && mn < cx->nm ? cx->heights + (size_t)mn * (size_t)cx->nn : ln->Ls[0];
   ln->Hc = cx->Hr[k % cx->nslot];
   ln->Dc = cx->Dr[k % cx->nslot];
   ln->have_far = k >= K;
@@ -601,11 +604,11 @@ static int sf_line_vector(const sf_ctx *cx, const sf_line *ln, int v_lo, int v_h
     const float *L0 = ln->Ls[0], *L1 = ln->Ls[1], *Hp = ln->Hp + fr->o, *Dp = ln->Dp + fr->o;
 #ifdef SF_WIDE
     if (cx->isa >= 3)
-      v_from = sf_line_avx512(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ml, mc);
+      v_from = sf_line_avx512(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ln->Lnext, ml, mc);
     if (cx->isa >= 2)
-      v_from = sf_line_avx2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ml, mc);
+      v_from = sf_line_avx2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ln->Lnext, ml, mc);
 #endif
-    v_from = sf_line_sse2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ml, mc);
+    v_from = sf_line_sse2(fr, v_from, v_hi, L0, L1, L0 + fr->st, L1 + fr->st, Hp, Dp, ln->Hc, ln->Dc, ln->V, ln->Lnext, ml, mc);
   }
 #else
   (void)cx; (void)ln; (void)v_hi; (void)ml; (void)mc;

@@ -11,12 +11,16 @@
  * the bits of an unsigned int, lane 0 lowest). The macros are undefined again at the end. */
 
 /* Processes samples [n0, n0 + SFL_N * k) of one line and returns where it stopped; the samples
- * that need an exact walk are appended to mlist[*mcount ...] in ascending order. (A list rather
+ * that need an exact walk are appended to mlist[*mcount ...] in ascending order. znext is the
+ * next line's z: the one height line the sweep has not read before (the others are this line's
+ * or the last one's), asked for into the cache a line ahead, so that the kernel does not wait
+ * for memory on every line (a sixth of its samples in a profile at 4096^2; 5-7% of a one-thread
+ * frame of Jacksboro 4096^2 at 20 degrees). (A list rather
  * than a flag per sample: a line has a few marginal samples among thousands, and storing and then
  * scanning a flag for each cost more than the rare appends.) */
 SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, const float *za,
                              const float *zb, const float *zab, const float *hp, const float *dp,
-                             float *Ho, float *Do, float *Vo, int *mlist, int *mcount) {
+                             float *Ho, float *Do, float *Vo, const float *znext, int *mlist, int *mcount) {
   const SFL_V tt = SFL_SET1(f->tt), rise = SFL_SET1(f->rise), curv = SFL_SET1(f->curv);
   const SFL_V none = SFL_SET1(SF_NONE), none_below = SFL_SET1(SF_NONE_BELOW), zero = SFL_ZERO();
   const SFL_V one = SFL_SET1(1.0f), two = SFL_SET1(2.0f), mone = SFL_SET1(-1.0f);
@@ -27,6 +31,7 @@ SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, 
   const SFL_V kk = SFL_SET1((float)f->K);
   int n = n0, mc = *mcount;
   for (; n + SFL_N <= n1; n += SFL_N) {
+    __builtin_prefetch(znext + n, 0, 2);
     const SFL_V Z = SFL_LOAD(z + n), ZA = SFL_LOAD(za + n), ZB = SFL_LOAD(zb + n), ZAB = SFL_LOAD(zab + n);
     const SFL_V A = SFL_SUB(ZA, Z), B = SFL_SUB(ZB, Z);
     const SFL_V G = SFL_ADD(SFL_SUB(SFL_SUB(Z, ZA), ZB), ZAB);
