@@ -10,14 +10,14 @@
  * SFL_SEL(m, a, b) (a where m), SFL_ONES(m, one) (one where m, else 0), SFL_BITS (the lanes set, as
  * the bits of an unsigned int, lane 0 lowest). The macros are undefined again at the end. */
 
-/* Processes samples [n0, n0 + SFL_N * k) of one line and returns where it stopped; the samples
- * that need an exact walk are appended to mlist[*mcount ...] in ascending order. znext is the
- * next line's z: the one height line the sweep has not read before (the others are this line's
- * or the last one's), asked for into the cache a line ahead, so that the kernel does not wait
- * for memory on every line (a sixth of its samples in a profile at 4096^2; 5-7% of a one-thread
- * frame of Jacksboro 4096^2 at 20 degrees). (A list rather
+/* Processes samples [n0, n0 + SFL_N * k) of one line and returns where it stopped. The samples
+ * that need an exact walk are appended to mlist[*mcount ...] in ascending order (a list rather
  * than a flag per sample: a line has a few marginal samples among thousands, and storing and then
- * scanning a flag for each cost more than the rare appends.) */
+ * scanning a flag for each cost more than the rare appends). znext is the next line's z, the one
+ * height line the sweep has not read before (the others are this line's or the last one's): it
+ * is asked for into the cache a line ahead, so that the kernel does not wait for memory on every
+ * line (a sixth of its samples in a profile at 4096^2; 5-7% of a one-thread frame of Jacksboro
+ * 4096^2 at 20 degrees). */
 SFL_ATTR static int SFL_NAME(const sf_frame *f, int n0, int n1, const float *z, const float *za,
                              const float *zb, const float *zab, const float *hp, const float *dp,
                              float *Ho, float *Do, float *Vo, const float *znext, int *mlist, int *mcount) {
