@@ -17,6 +17,7 @@
 #include "core/internal.h"
 #include "terrain/gdal_heightmap.h"
 #include "terrain/terrain_internal.h"
+#include "terrain/tiff_check.h"
 
 /* Samples GDAL may hand over in one read: 2^30 (4 GiB of float heights), checked against the
  * size the file declares before anything is allocated. */
@@ -31,6 +32,7 @@ static int oiio_format(const char *driver) {
 }
 
 static GDALDatasetH open_raster(const char *path) {
+  if (terrain_special_file(path)) return NULL; /* a FIFO would be waited on; the callers refuse it */
   return GDALOpenEx(path, GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, NULL, NULL, NULL);
 }
 
@@ -214,6 +216,8 @@ daybake_status daybake_heightmap_georef(const char *path, int band, daybake_geor
   if (!path || !*path) return db_fail(err, DAYBAKE_E_INVALID, "terrain: heightmap path is empty");
   if (band == 0) band = 1;
   g->band = band;
+  if (terrain_special_file(path))
+    return db_fail(err, DAYBAKE_E_IO, "terrain: heightmap '%s': not a regular file (a FIFO, device or socket: refused)", path);
   db_gdal_msgs m;
   db_gdal_begin(&m);
   GDALDatasetH ds = open_raster(path);
@@ -298,6 +302,9 @@ static daybake_status read_band_rows(GDALDatasetH ds, const char *path, int band
   if (!sample_type(dt, b, &type))
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' band %d has samples of type %s, which cannot be read as heights",
                    path, band, GDALGetDataTypeName(dt));
+  /* the file's blocks for these rows, before their samples are allocated */
+  daybake_status st = terrain_tiff_check_blocks(ds, path, band, 0, rows > 0 ? row0 : 0, h, max_samples, err);
+  if (st != DAYBAKE_OK) return st;
   size_t n = (size_t)w * (size_t)h, elem = terrain_sample_size(type);
   void *data = db_alloc(n, elem, err);
   if (!data) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: heightmap '%s': ", path);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/internal.h"
@@ -205,6 +206,52 @@ daybake_status daybake_heightmap_from_values(const double *stored, int width, in
   return build_heights(stored, TERRAIN_SAMPLE_F64, width, height, &r, "values", out, err);
 }
 
+int terrain_special_file(const char *path) {
+  /* stat, not open: a FIFO opened for reading waits for a writer. A path stat cannot see (a
+   * /vsizip/ name, a GDAL subdataset) is left to the readers; so is a folder (GDAL reads some
+   * rasters, an ArcInfo grid, as one). */
+  struct stat sb;
+  return stat(path, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISDIR(sb.st_mode);
+}
+
+daybake_status terrain_file_precheck(const char *path, long long max_samples, db_png_image *png, daybake_error *err) {
+  memset(png, 0, sizeof *png);
+  if (terrain_special_file(path))
+    return db_fail(err, DAYBAKE_E_IO, "terrain: heightmap '%s': not a regular file (a FIFO, device or socket: refused)", path);
+  /* A PNG is checked by decoding it through libpng with daybake's handler; that pass keeps the
+   * samples, which are the heightmap unless GDAL reads the file. */
+  daybake_status st = db_png_read_first_channel(path, max_samples, png, err);
+  if (st != DAYBAKE_OK) return st;
+  int fd = -1;
+  if (db_open_regular(path, 0, 0, &fd, NULL, err) == DAYBAKE_OK) {
+    st = db_exr_check_header(path, fd, max_samples, 0, err); /* one channel is read: the chunk limit bounds the rest */
+    close(fd);
+    if (st != DAYBAKE_OK) { free(png->data); png->data = NULL; return db_fail_prefix(err, st, "terrain: heightmap "); }
+  } /* else the reader reports why the file cannot be opened */
+  /* OIIO picks its reader by the extension: a PNG named otherwise stays OIIO's to accept or refuse */
+  const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
+  if (png->data && !(dot && (!slash || dot > slash) && !strcasecmp(dot, ".png"))) {
+    free(png->data);
+    png->data = NULL;
+  }
+  return DAYBAKE_OK;
+}
+
+daybake_status terrain_read_whole(const char *path, long long max_samples, db_png_image *png, terrain_image *img,
+                                  daybake_error *err) {
+  if (!png->data) return terrain_image_read_first_channel(path, max_samples, img, err);
+  memset(img, 0, sizeof *img); /* OIIO would decode it again, the same way */
+  img->width = png->width;
+  img->height = png->height;
+  img->channels = png->channels;
+  img->type = png->bytes == 2 ? TERRAIN_SAMPLE_U16 : TERRAIN_SAMPLE_U8;
+  img->data = png->data;
+  png->data = NULL;
+  snprintf(img->format, sizeof img->format, "png");
+  snprintf(img->type_name, sizeof img->type_name, "%s", png->bytes == 2 ? "uint16" : "uint8");
+  return DAYBAKE_OK;
+}
+
 daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_options *opt,
                                       daybake_heightmap *out, daybake_error *err) {
   if (!out) return db_fail(err, DAYBAKE_E_INVALID, "terrain: no heightmap to load '%s' into", path ? path : "(null)");
@@ -216,37 +263,14 @@ daybake_status daybake_heightmap_load(const char *path, const daybake_terrain_op
   terrain_image img;
   int band = opt && opt->band > 0 ? opt->band : 1;
   if (opt && opt->band < 0) return db_fail(err, DAYBAKE_E_INVALID, "terrain.band: %d is not a band number (1, 2, ...)", opt->band);
-  /* A PNG is checked by decoding it through libpng with daybake's handler; that pass keeps the
-   * samples, which are the heightmap unless GDAL reads the file (below). */
   long long max_samples = opt ? opt->max_samples : 0;
   db_png_image png;
-  if ((st = db_png_read_first_channel(path, max_samples, &png, err)) != DAYBAKE_OK) return st;
-  int fd = -1;
-  if (db_open_regular(path, 0, 0, &fd, NULL, err) == DAYBAKE_OK) {
-    st = db_exr_check_header(path, fd, max_samples, 0, err); /* one channel is read: the chunk limit bounds the rest */
-    close(fd);
-    if (st != DAYBAKE_OK) { free(png.data); return db_fail_prefix(err, st, "terrain: heightmap "); }
-  } /* else the reader below reports why the file cannot be opened */
-  /* OIIO picks its reader by the extension: a PNG named otherwise stays OIIO's to accept or refuse */
-  const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
-  if (png.data && !(dot && (!slash || dot > slash) && !strcasecmp(dot, ".png"))) {
-    free(png.data);
-    png.data = NULL;
-  }
+  if ((st = terrain_file_precheck(path, max_samples, &png, err)) != DAYBAKE_OK) return st;
   if (terrain_gdal_should_read(path, band)) {
     free(png.data);
     st = terrain_gdal_read_band(path, band, max_samples, &img, err);
-  } else if (png.data) { /* OIIO would decode it again, the same way */
-    memset(&img, 0, sizeof img);
-    img.width = png.width;
-    img.height = png.height;
-    img.channels = png.channels;
-    img.type = png.bytes == 2 ? TERRAIN_SAMPLE_U16 : TERRAIN_SAMPLE_U8;
-    img.data = png.data;
-    snprintf(img.format, sizeof img.format, "png");
-    snprintf(img.type_name, sizeof img.type_name, "%s", png.bytes == 2 ? "uint16" : "uint8");
   } else {
-    st = terrain_image_read_first_channel(path, max_samples, &img, err);
+    st = terrain_read_whole(path, max_samples, &png, &img, err);
   }
   if (st != DAYBAKE_OK) return st;
   char what[4200];

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "core/internal.h"
+#include "terrain/tiff_check.h"
 
 namespace {
 
@@ -105,6 +106,10 @@ daybake_status read_first_channel(const char *path, long long max_samples, terra
     return db_fail(err, DAYBAKE_E_INVALID,
                    "terrain: heightmap '%s' declares %d x %d samples, more than the image size limit of %lld "
                    "(raise it with --max-image-samples)", path, spec.width, spec.height, limit);
+  // A TIFF's strips or tiles must be able to hold what it declares before its image is allocated
+  // (OIIO reads band 1, every band when they are stored apart).
+  daybake_status ts = terrain_tiff_check_file(path, max_samples, err);
+  if (ts != DAYBAKE_OK) return ts;
   size_t n = (size_t)spec.width * (size_t)spec.height;
   size_t elem = terrain_sample_size(type);
   if (n > SIZE_MAX / elem)

@@ -44,4 +44,20 @@ static inline float terrain_generated_height(float raw, double raw_lo, double ra
 #include "terrain/oiio_heightmap.h"
 int terrain_sample_height(const void *data, terrain_sample_type type, size_t k, const terrain_resolved *r, double *h);
 
+/* 1 when path names a FIFO, device or socket (GDAL or libpng opening it would wait on it or read
+ * without end); 0 for a regular file, a folder and a name stat cannot see (a GDAL /vsi name). */
+int terrain_special_file(const char *path);
+/* What every heightmap file goes through before a reader opens it (daybake_heightmap_load and the
+ * tiled bake's windows alike): a FIFO, device or socket is refused (GDAL and libpng would wait on
+ * it), a PNG is checked and decoded by libpng (db_png_read_first_channel; its samples kept in
+ * *png when OpenImageIO would read the file, that is when it is named .png, else png->data is
+ * NULL), an EXR's header checked (db_exr_check_header). Errors name the file. */
+#include "core/internal.h"
+daybake_status terrain_file_precheck(const char *path, long long max_samples, db_png_image *png, daybake_error *err);
+/* A file GDAL does not read, as OpenImageIO reads it: *png's samples when the pre-check kept them
+ * (taken over: png->data becomes NULL), else through OpenImageIO (whose TIFF blocks are checked
+ * first, src/terrain/tiff_check.c). */
+daybake_status terrain_read_whole(const char *path, long long max_samples, db_png_image *png, terrain_image *img,
+                                  daybake_error *err);
+
 #endif

@@ -35,9 +35,25 @@ size_t terrain_overview_bytes(const terrain_overview *ov) {
   return (size_t)ov->nbx * (size_t)ov->nbz * 2 * sizeof(float);
 }
 
-/* A file's rows as the heightmap loader reads them: GDAL windows, or the whole file through OIIO
- * (kept in *whole between calls). */
-static daybake_status file_rows(const terrain_source *src, int gdal, terrain_image *whole, int row0, int rows,
+/* What the heightmap loader does before reading a file (terrain_file_precheck: FIFOs refused, a
+ * PNG checked and decoded by libpng, an EXR's header checked), then whether GDAL reads it; when
+ * it does not, the whole file is read into *whole (OIIO has no cheap row windows), from the
+ * libpng pass for a PNG. */
+static daybake_status open_file(const terrain_source *src, int *gdal, terrain_image *whole, daybake_error *err) {
+  db_png_image png;
+  daybake_status s = terrain_file_precheck(src->path, src->opt.max_samples, &png, err);
+  if (s != DAYBAKE_OK) return s;
+  *gdal = terrain_gdal_should_read(src->path, src->opt.band > 0 ? src->opt.band : 1);
+  if (*gdal) {
+    free(png.data);
+    return DAYBAKE_OK;
+  }
+  return terrain_read_whole(src->path, src->opt.max_samples, &png, whole, err);
+}
+
+/* A file's rows as the heightmap loader reads them: GDAL windows (whose TIFF blocks are checked
+ * for those rows before they are read), or rows of the whole file open_file read. */
+static daybake_status file_rows(const terrain_source *src, int gdal, const terrain_image *whole, int row0, int rows,
                                 long long max_samples, terrain_image *img, const void **data, daybake_error *err) {
   int band = src->opt.band > 0 ? src->opt.band : 1;
   if (gdal) {
@@ -46,15 +62,11 @@ static daybake_status file_rows(const terrain_source *src, int gdal, terrain_ima
     *data = img->data;
     return s;
   }
-  if (!whole->data) {
-    daybake_status s = terrain_image_read_first_channel(src->path, src->opt.max_samples, whole, err);
-    if (s != DAYBAKE_OK) return s;
-  }
   *data = (const char *)whole->data + (size_t)row0 * (size_t)whole->width * terrain_sample_size(whole->type);
   return DAYBAKE_OK;
 }
 
-static daybake_status file_size(const terrain_source *src, int gdal, terrain_image *whole, int *w, int *h,
+static daybake_status file_size(const terrain_source *src, int gdal, const terrain_image *whole, int *w, int *h,
                                 daybake_error *err) {
   if (gdal) {
     terrain_image img;
@@ -63,10 +75,9 @@ static daybake_status file_size(const terrain_source *src, int gdal, terrain_ima
     *w = img.width;
     return s;
   }
-  daybake_status s = terrain_image_read_first_channel(src->path, src->opt.max_samples, whole, err);
   *w = whole->width;
   *h = whole->height;
-  return s;
+  return DAYBAKE_OK;
 }
 
 static int choose_block(int w, int h) {
@@ -81,11 +92,12 @@ daybake_status terrain_overview_build(const terrain_source *src, terrain_overvie
   int generated = !src->path || !src->path[0];
   daybake_status s = terrain_resolve_options(&src->opt, generated, &r, err);
   if (s != DAYBAKE_OK) return s;
-  int gdal = !generated && terrain_gdal_should_read(src->path, src->opt.band > 0 ? src->opt.band : 1);
+  int gdal = 0;
   terrain_image whole = {0};
   int W, H;
   if (generated) { W = H = src->size; }
-  else if ((s = file_size(src, gdal, &whole, &W, &H, err)) != DAYBAKE_OK) return s;
+  else if ((s = open_file(src, &gdal, &whole, err)) != DAYBAKE_OK || (s = file_size(src, gdal, &whole, &W, &H, err)) != DAYBAKE_OK)
+    goto out;
   if ((s = terrain_check_size(W, H, generated ? "generated terrain" : "heightmap", err)) != DAYBAKE_OK) goto out;
   ov->width = W;
   ov->height = H;
@@ -185,13 +197,19 @@ daybake_status terrain_window_load(const terrain_source *src, const terrain_over
   if ((double)ov->width * rows > (double)limit)
     return db_fail(err, DAYBAKE_E_INVALID, "terrain: a window of %d x %d samples is more than the image size limit of "
                    "%lld (--max-image-samples)", ov->width, rows, limit);
+  terrain_image whole = {0};
+  int gdal = 0;
+  if (!generated && (s = open_file(src, &gdal, &whole, err)) != DAYBAKE_OK) return s;
+  if (!generated && !gdal && (whole.width != ov->width || whole.height != ov->height || row0 < 0 || row0 + rows > whole.height)) {
+    terrain_image_free(&whole);
+    return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is now %d x %d, not the %d x %d of its overview (it "
+                   "changed while it was being read)", src->path, whole.width, whole.height, ov->width, ov->height);
+  }
   size_t n = (size_t)ov->width * (size_t)rows;
   float *h = db_alloc(n, sizeof(float), err);
-  if (!h) return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: window of %d rows: ", rows);
-  terrain_image whole = {0};
+  if (!h) { terrain_image_free(&whole); return db_fail_prefix(err, DAYBAKE_E_NOMEM, "terrain: window of %d rows: ", rows); }
   float hmin = INFINITY, hmax = -INFINITY;
   size_t holes = 0;
-  int gdal = !generated && terrain_gdal_should_read(src->path, src->opt.band > 0 ? src->opt.band : 1);
   /* GDAL windows are read CHUNK_SAMPLES at a time and converted before the next, so the file's
    * samples and the blocks GDAL caches while reading them are one chunk's (each read opens and
    * closes the dataset), not a second copy of the window beside its heights. */
