@@ -11,8 +11,9 @@
  * (db_png_read_first_channel) instead of decoding it again through OIIO: the same transforms as
  * OIIO 2.4's PNG reader (png_pvt.h read_info: png_set_expand, 16-bit samples in host order, alpha
  * kept unassociated as daybake asks for), so the same samples. */
-#define _POSIX_C_SOURCE 200809L /* fileno, fseeko under -std=c11 */
+#define _POSIX_C_SOURCE 200809L /* fdopen, fseeko under -std=c11 */
 #include <errno.h>
+#include <fcntl.h>
 #include <png.h>
 #include <setjmp.h>
 #include <stdint.h>
@@ -20,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/internal.h"
 
@@ -114,13 +116,25 @@ static daybake_status decode_pass(FILE *f, const char *path, long long max_sampl
 
 static daybake_status png_pass(const char *path, long long max_samples, db_png_image *out, daybake_error *err) {
   if (max_samples <= 0) max_samples = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
-  FILE *f = fopen(path, "rb");
-  if (!f) return DAYBAKE_OK; /* the image reader reports why it cannot open it */
+  /* O_NONBLOCK, and fstat before anything is read: opening a FIFO for reading would wait for a
+   * writer, and reading a device need not end (as src/sun/tzif.c) */
+  int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return DAYBAKE_OK; /* the image reader reports why it cannot open it */
   struct stat st;
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    close(fd);
+    return DAYBAKE_OK; /* not a regular file: the image reader refuses it (db_open_regular) */
+  }
+  int fl = fcntl(fd, F_GETFL);
+  if (fl >= 0) fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+  FILE *f = fdopen(fd, "rb");
+  if (!f) {
+    close(fd);
+    return DAYBAKE_OK;
+  }
   unsigned char b[8];
   daybake_status s = DAYBAKE_OK;
-  if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode) || fread(b, 1, 8, f) != 8 ||
-      memcmp(b, "\x89PNG\r\n\x1a\n", 8) != 0) {
+  if (fread(b, 1, 8, f) != 8 || memcmp(b, "\x89PNG\r\n\x1a\n", 8) != 0) {
     fclose(f);
     return DAYBAKE_OK; /* not a PNG file: nothing to check here */
   }

@@ -1,7 +1,8 @@
 # End to end: hostile inputs refused before anything is written. Tiny crafted images declaring
 # huge sizes (made here with python3), verify's path rules (absolute, '..', symlink out, FIFO,
 # /dev/zero, a FIFO as the manifest), colliding output names, '..' in output.images, bad settings
-# found before the folder exists, the frame-count limit for step and frames alike, .PNG.
+# found before the folder exists, the frame-count limit for step and frames alike, .PNG; corrupt
+# PNGs in a tiled bake and FIFOs as heightmaps.
 source "$(dirname "$0")/common.sh"
 t=$(scratch hostile_inputs)
 py() { python3 - "$@"; }
@@ -63,6 +64,22 @@ for f in badzip.png cut.png ico.png; do
   [ "$rc" != 0 ] && grep -q "$f.*\(corrupt PNG\|Not a PNG\)" "$t/err.txt" || fail "$f: rc $rc, $(cat "$t/err.txt")"
   ! grep -q "libpng" "$t/err.txt" || fail "$f: libpng printed to stderr: $(cat "$t/err.txt")"
   [ "$(grep -c . "$t/err.txt")" = 1 ] || fail "$f: more than the one error line: $(cat "$t/err.txt")"
+done
+# -- the same in a tiled bake, whose terrain is read by windows (the libpng pass there too; OIIO
+# alone read a cut PNG as zeros), and a FIFO as the heightmap: refused, not waited on
+for f in badzip.png cut.png; do
+  run "$DAYBAKE_BIN" bake --set terrain.heightmap="$t/$f" --set terrain.cell_size=30 --set sun.step=120 --set output.video= \
+    --out "$t/tile_$f" --tile 0/2 --quiet
+  [ "$rc" != 0 ] && grep -q "$f.*corrupt PNG" "$t/err.txt" && [ ! -e "$t/tile_$f" ] || fail "--tile, $f: rc $rc, $(cat "$t/err.txt")"
+  ! grep -q "libpng" "$t/err.txt" || fail "--tile, $f: libpng printed to stderr: $(cat "$t/err.txt")"
+done
+mkfifo "$t/fifo.png" "$t/fifo.tif"
+for f in fifo.png fifo.tif; do
+  run timeout 20 "$DAYBAKE_BIN" shade --heightmap "$t/$f" --cell-size 30 --azimuth 90 --elevation 20 --out "$t/s.png"
+  [ "$rc" != 0 ] && [ "$rc" != 124 ] && grep -q "$f.*not a regular file" "$t/err.txt" || fail "FIFO $f: rc $rc, $(cat "$t/err.txt")"
+  run timeout 20 "$DAYBAKE_BIN" bake --set terrain.heightmap="$t/$f" --set terrain.cell_size=30 --out "$t/fifo_b" --tile 0/2 --quiet
+  [ "$rc" != 0 ] && [ "$rc" != 124 ] && grep -q "$f.*not a regular file" "$t/err.txt" && [ ! -e "$t/fifo_b" ] ||
+    fail "FIFO $f, --tile: rc $rc, $(cat "$t/err.txt")"
 done
 # -- verify's path rules and the image limit
 "$DAYBAKE_BIN" bake --set terrain.size=32 --set sun.step=120 --set output.images=f_%02d.png --set output.video= --quiet --out "$t/v"
