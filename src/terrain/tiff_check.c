@@ -101,6 +101,28 @@ daybake_status terrain_tiff_check_blocks(GDALDatasetH ds, const char *path, int 
   if (bits < 1 || bits > 128) bits = GDALGetDataTypeSizeBits(GDALGetRasterDataType(b));
   const double row_bytes = ceil((double)bw * (separate ? 1 : nb) * bits / 8);
 
+  /* GDAL reads a band stored as one uncompressed strip that libtiff does not chop into strips of
+   * a few rows (bands stored apart; more rows than libtiff chops) as blocks of one row, its "split
+   * band" mode, and then maps those rows' BLOCK_ metadata onto the TIFF's strips by number, which
+   * do not match (row 1 of band 1 is the strip of band 2). Such a band is seen by its row 0's
+   * byte count, the whole strip's; it is checked as the one strip it is. (A band other than the
+   * first maps to no strip there and passes.) */
+  if (uncompressed && bh == 1 && H > 1 && W <= bw) {
+    double count = parse_u64(GDALGetMetadataItem(b, "BLOCK_SIZE_0_0", "TIFF"));
+    if (count >= 2 * row_bytes) {
+      double offset = parse_u64(GDALGetMetadataItem(b, "BLOCK_OFFSET_0_0", "TIFF"));
+      if (offset < 0 || offset > fsize || count > fsize - offset)
+        return db_fail(err, DAYBAKE_E_FORMAT,
+                       "terrain: heightmap '%s': the TIFF strip of band %d declares %.0f bytes at byte %.0f, past the end "
+                       "of the %.0f-byte file (truncated or corrupt)", path, band, count, offset, fsize);
+      if (count < row_bytes * H)
+        return db_fail(err, DAYBAKE_E_FORMAT,
+                       "terrain: heightmap '%s': the uncompressed TIFF strip of band %d stores %.0f bytes, less than the "
+                       "%.0f bytes of its %d x %d samples (truncated or corrupt)", path, band, count, row_bytes * H, W, H);
+      return DAYBAKE_OK;
+    }
+  }
+
   const int first = oiio && separate ? 1 : band, last = oiio && separate ? nb : band;
   const long long nbx = ((long long)W + bw - 1) / bw, by0 = row0 / bh, by1 = ((long long)row0 + rows - 1) / bh;
   const long long blocks = nbx * (by1 - by0 + 1) * (last - first + 1);

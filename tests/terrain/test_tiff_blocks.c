@@ -177,6 +177,20 @@ int main(void) {
    * the image), so they are refused first */
   refused(at("plain_sparse.tif"), "TIFF block (0, 0) of band 1 is absent (byte count 0");
 
+  /* two bands stored apart, each one uncompressed strip of 12 MB: GDAL reads such a band as
+   * blocks of one row ("split band") whose metadata does not name its strip; checked as one strip */
+  snprintf(cmd, sizeof cmd, "cd '%s' && gdal_create -q -of GTiff -outsize 4000 3000 -bands 2 -ot Byte -burn 7 -co BLOCKYSIZE=3000 "
+           "-co INTERLEAVE=BAND -co PROFILE=BASELINE split.tif && rm -f *.aux.xml", dir);
+  if (system(cmd) == 0) {
+    daybake_heightmap hm = load_ok(at("split.tif"));
+    CHECK(hm.h && hm.width == 4000 && hm.height == 3000 && hm.base == 7.0 && hm.hmax == 0.0f);
+    daybake_heightmap_free(&hm);
+    cut(at("split.tif"), at("cut_split.tif"), 6000000);
+    refused(at("cut_split.tif"), "the TIFF strip of band 1 declares 12000000 bytes at byte");
+    remove(at("split.tif"));
+    remove(at("cut_split.tif"));
+  }
+
   /* hand-made: valid; its last strip declaring 4 bytes fewer than its samples take; the valid
    * one cut a byte short */
   write_float_tiff(at("hand.tif"), 256);
