@@ -102,7 +102,9 @@ function(daybake_stage name)
   set(DAYBAKE_STAGES ${DAYBAKE_STAGES} ${name} PARENT_SCOPE)
 endfunction()
 
-daybake_stage(core PACKAGES PkgConfig::EXR PkgConfig::PNG)
+# core holds the pre-checks of untrusted files shared by stages; its TIFF block check reads the
+# blocks through GDAL (src/core/tiff_check.c).
+daybake_stage(core PACKAGES PkgConfig::EXR PkgConfig::PNG GDAL::GDAL)
 daybake_stage(sun DEPS daybake_core)
 daybake_stage(terrain DEPS daybake_core PACKAGES PkgConfig::OIIO GDAL::GDAL OpenMP::OpenMP_CXX)
 daybake_stage(trace DEPS daybake_terrain daybake_core)

@@ -76,6 +76,16 @@ daybake_status db_png_read_first_channel(const char *path, long long max_samples
 daybake_status db_exr_check_header(const char *path, int fd, long long max_samples, int max_channels,
                                    daybake_error *err);
 
+/* The blocks of subimage `dir` (0-based: TIFF directory dir + 1) of a file that starts as a TIFF
+ * (classic or BigTIFF, either byte order), checked as OpenImageIO reads it before it allocates
+ * the image (db_tiff_check_blocks, src/core/tiff_check.c): opened with GDAL's GTiff driver alone,
+ * through fd when fd >= 0 (the descriptor the reader decodes, so the file checked is the file
+ * decoded), else by path. Errors read "WHAT 'PATH': ..." (what: "terrain: heightmap", "image"):
+ * DAYBAKE_E_FORMAT for a block past the end of the file or declaring more than its codec can
+ * expand to, or a TIFF GDAL cannot open (with GDAL's reason); any other file passes. */
+daybake_status db_tiff_check_file(const char *what, const char *path, int fd, int dir, long long max_samples,
+                                  daybake_error *err);
+
 /* A temp file beside final_path, "FINAL.xxxxxxxx.tmp" with a random part, created with
  * O_CREAT|O_EXCL|O_NOFOLLOW (mode 0666 less the umask): nothing planted under that name, a
  * symlink included, is ever opened. fd is open read-write until commit or discard. */

@@ -150,6 +150,11 @@ daybake_status write_images(const char *format_path, const char *write_path, OII
 // is drained into our message: nothing is printed, no process-wide handler is installed.
 daybake_status read_images(const char *path, int fd, long long max_samples, db_image_visitor visit,
                            db_image_rows_visitor rows_visit, void *ctx, daybake_error *err) {
+  // A TIFF's strips or tiles must be able to hold what they declare before OIIO allocates and
+  // decodes them (src/core/tiff_check.c): subimage 0 before the file is opened, each later one
+  // before it is read.
+  daybake_status ts = db_tiff_check_file("image", path, fd, 0, max_samples, err);
+  if (ts != DAYBAKE_OK) return ts;
   std::unique_ptr<OIIO::ImageInput> in;
   if (fd >= 0) {
     in = OIIO::ImageInput::create(path);
@@ -166,6 +171,9 @@ daybake_status read_images(const char *path, int fd, long long max_samples, db_i
   long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   std::vector<unsigned char> buf;
   for (int sub = 0; in->seek_subimage(sub, 0); sub++) {
+    if (sub > 0 && !std::strcmp(in->format_name(), "tiff") &&
+        (ts = db_tiff_check_file("image", path, fd, sub, max_samples, err)) != DAYBAKE_OK)
+      return ts;
     const OIIO::ImageSpec &spec = in->spec();
     db_image im{};
     if (!from_typedesc(spec.format, &im.type)) {

@@ -17,7 +17,7 @@
 #include "core/internal.h"
 #include "terrain/gdal_heightmap.h"
 #include "terrain/terrain_internal.h"
-#include "terrain/tiff_check.h"
+#include "core/tiff_check.h"
 
 /* Samples GDAL may hand over in one read: 2^30 (4 GiB of float heights), checked against the
  * size the file declares before anything is allocated. */
@@ -303,7 +303,7 @@ static daybake_status read_band_rows(GDALDatasetH ds, const char *path, int band
     return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' band %d has samples of type %s, which cannot be read as heights",
                    path, band, GDALGetDataTypeName(dt));
   /* the file's blocks for these rows, before their samples are allocated */
-  daybake_status st = terrain_tiff_check_blocks(ds, path, band, 0, rows > 0 ? row0 : 0, h, max_samples, err);
+  daybake_status st = db_tiff_check_blocks(ds, "terrain: heightmap", path, band, 0, rows > 0 ? row0 : 0, h, max_samples, err);
   if (st != DAYBAKE_OK) return st;
   size_t n = (size_t)w * (size_t)h, elem = terrain_sample_size(type);
   void *data = db_alloc(n, elem, err);

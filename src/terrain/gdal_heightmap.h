@@ -13,7 +13,7 @@ int terrain_gdal_should_read(const char *path, int band);
 /* Reads band `band` (1-based) of `path` in its own sample type into img (as
  * terrain_image_read_first_channel does for OpenImageIO). Errors name the file and band. */
 /* max_samples: width x height allowed (0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT), checked before allocating;
- * so are a GeoTIFF's blocks (terrain_tiff_check_blocks: those of the rows read). */
+ * so are a GeoTIFF's blocks (db_tiff_check_blocks: those of the rows read). */
 daybake_status terrain_gdal_read_band(const char *path, int band, long long max_samples, terrain_image *img,
                                       daybake_error *err);
 

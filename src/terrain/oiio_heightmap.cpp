@@ -17,7 +17,6 @@
 #include <unistd.h>
 
 #include "core/internal.h"
-#include "terrain/tiff_check.h"
 
 namespace {
 
@@ -108,7 +107,7 @@ daybake_status read_first_channel(const char *path, long long max_samples, terra
                    "(raise it with --max-image-samples)", path, spec.width, spec.height, limit);
   // A TIFF's strips or tiles must be able to hold what it declares before its image is allocated
   // (OIIO reads band 1, every band when they are stored apart).
-  daybake_status ts = terrain_tiff_check_file(path, max_samples, err);
+  daybake_status ts = db_tiff_check_file("terrain: heightmap", path, -1, 0, max_samples, err);
   if (ts != DAYBAKE_OK) return ts;
   size_t n = (size_t)spec.width * (size_t)spec.height;
   size_t elem = terrain_sample_size(type);

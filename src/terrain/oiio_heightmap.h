@@ -28,7 +28,7 @@ typedef struct terrain_image {
 
 /* Reads subimage 0, channel 0 of `path`. Errors name the file: DAYBAKE_E_IO when it cannot be
  * opened for reading or is not a regular file, DAYBAKE_E_FORMAT when OIIO does not understand it
- * or it has no samples or (a TIFF) blocks that cannot hold them (terrain_tiff_check_file, before
+ * or it has no samples or (a TIFF) blocks that cannot hold them (db_tiff_check_file, before
  * the image is allocated), DAYBAKE_E_INVALID when its header declares more than max_samples
  * (0 = DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT) width x height samples. */
 daybake_status terrain_image_read_first_channel(const char *path, long long max_samples, terrain_image *img,

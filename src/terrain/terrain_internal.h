@@ -56,7 +56,7 @@ int terrain_special_file(const char *path);
 daybake_status terrain_file_precheck(const char *path, long long max_samples, db_png_image *png, daybake_error *err);
 /* A file GDAL does not read, as OpenImageIO reads it: *png's samples when the pre-check kept them
  * (taken over: png->data becomes NULL), else through OpenImageIO (whose TIFF blocks are checked
- * first, src/terrain/tiff_check.c). */
+ * first, src/core/tiff_check.c). */
 daybake_status terrain_read_whole(const char *path, long long max_samples, db_png_image *png, terrain_image *img,
                                   daybake_error *err);
 

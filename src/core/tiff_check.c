@@ -1,4 +1,5 @@
-/* TIFF heightmaps checked block by block before their image is allocated: a 509-byte TIFF declaring
+/* TIFF files checked block by block before their image is allocated (heightmaps, and the frames verify
+ * and merge decode, through every reader of OpenImageIO's: src/encode/oiio_image.cpp): a 509-byte TIFF declaring
  * 64772 x 4100 samples (within the sample limit) in deflate strips of 12 bytes had the loader
  * allocate and decode ~1 GB (tests/fuzz/corpus/heightmap). The strips or tiles a read touches are
  * taken from GDAL's GTiff driver (the band's TIFF metadata domain: BLOCK_OFFSET_x_y and
@@ -24,7 +25,7 @@
 
 #include "core/gdal_errors.h"
 #include "core/internal.h"
-#include "terrain/tiff_check.h"
+#include "core/tiff_check.h"
 
 /* Most bytes one stored byte of each codec can decode to (GDAL's COMPRESSION names). Codecs not
  * listed (JPEG, whose arithmetic coding spends far less than a bit on a constant 8x8 block; LERC,
@@ -58,8 +59,8 @@ static const struct { const char *name; double ratio; } codecs[] = {
 
 static double parse_u64(const char *s) { return s ? (double)strtoull(s, NULL, 10) : -1.0; }
 
-daybake_status terrain_tiff_check_blocks(GDALDatasetH ds, const char *path, int band, int oiio, int row0, int rows,
-                                         long long max_samples, daybake_error *err) {
+daybake_status db_tiff_check_blocks(GDALDatasetH ds, const char *what, const char *path, int band, int oiio, int row0,
+                                    int rows, long long max_samples, daybake_error *err) {
   GDALDriverH drv = GDALGetDatasetDriver(ds);
   const char *dname = drv ? GDALGetDriverShortName(drv) : NULL;
   if (!dname || strcmp(dname, "GTiff") != 0) return DAYBAKE_OK;
@@ -70,18 +71,20 @@ daybake_status terrain_tiff_check_blocks(GDALDatasetH ds, const char *path, int 
   GDALRasterBandH b = GDALGetRasterBand(ds, band);
   int bw = 0, bh = 0;
   GDALGetBlockSize(b, &bw, &bh);
-  if (bw < 1 || bh < 1) return db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s': TIFF blocks of %d x %d samples", path, bw, bh);
+  if (bw < 1 || bh < 1) return db_fail(err, DAYBAKE_E_FORMAT, "%s '%s': TIFF blocks of %d x %d samples", what, path, bw, bh);
 
-  /* The file's size; for a name that is not the file's (GTIFF_DIR:2:x.tif), the first of the
-   * dataset's files (GDAL names the TIFF first, then .aux.xml, .msk). */
+  /* The file's size, by the name GDAL opened (path, or the /proc/self/fd/N a reader decodes
+   * through); for a name that is not the file's (GTIFF_DIR:2:x.tif), the first of the dataset's
+   * files (GDAL names the TIFF first, then .aux.xml, .msk). */
   VSIStatBufL vs;
-  int have_size = VSIStatExL(path, &vs, VSI_STAT_SIZE_FLAG | VSI_STAT_NATURE_FLAG) == 0 && VSI_ISREG(vs.st_mode);
+  const char *opened = GDALGetDescription(ds);
+  int have_size = opened && VSIStatExL(opened, &vs, VSI_STAT_SIZE_FLAG | VSI_STAT_NATURE_FLAG) == 0 && VSI_ISREG(vs.st_mode);
   if (!have_size) {
     char **files = GDALGetFileList(ds);
     have_size = files && files[0] && VSIStatExL(files[0], &vs, VSI_STAT_SIZE_FLAG) == 0;
     CSLDestroy(files);
   }
-  if (!have_size) return db_fail(err, DAYBAKE_E_IO, "terrain: heightmap '%s': cannot read the TIFF's size to check its blocks", path);
+  if (!have_size) return db_fail(err, DAYBAKE_E_IO, "%s '%s': cannot read the TIFF's size to check its blocks", what, path);
   const double fsize = (double)vs.st_size;
 
   const char *comp = GDALGetMetadataItem(ds, "COMPRESSION", "IMAGE_STRUCTURE");
@@ -113,12 +116,12 @@ daybake_status terrain_tiff_check_blocks(GDALDatasetH ds, const char *path, int 
       double offset = parse_u64(GDALGetMetadataItem(b, "BLOCK_OFFSET_0_0", "TIFF"));
       if (offset < 0 || offset > fsize || count > fsize - offset)
         return db_fail(err, DAYBAKE_E_FORMAT,
-                       "terrain: heightmap '%s': the TIFF strip of band %d declares %.0f bytes at byte %.0f, past the end "
-                       "of the %.0f-byte file (truncated or corrupt)", path, band, count, offset, fsize);
+                       "%s '%s': the TIFF strip of band %d declares %.0f bytes at byte %.0f, past the end "
+                       "of the %.0f-byte file (truncated or corrupt)", what, path, band, count, offset, fsize);
       if (count < row_bytes * H)
         return db_fail(err, DAYBAKE_E_FORMAT,
-                       "terrain: heightmap '%s': the uncompressed TIFF strip of band %d stores %.0f bytes, less than the "
-                       "%.0f bytes of its %d x %d samples (truncated or corrupt)", path, band, count, row_bytes * H, W, H);
+                       "%s '%s': the uncompressed TIFF strip of band %d stores %.0f bytes, less than the "
+                       "%.0f bytes of its %d x %d samples (truncated or corrupt)", what, path, band, count, row_bytes * H, W, H);
       return DAYBAKE_OK;
     }
   }
@@ -130,9 +133,9 @@ daybake_status terrain_tiff_check_blocks(GDALDatasetH ds, const char *path, int 
   long long cap = limit / 256 > MIN_CHECKED_BLOCKS ? limit / 256 : MIN_CHECKED_BLOCKS;
   if (blocks > cap)
     return db_fail(err, DAYBAKE_E_INVALID,
-                   "terrain: heightmap '%s' declares %lld TIFF blocks of %d x %d samples for %d x %d samples, more than the "
+                   "%s '%s' declares %lld TIFF blocks of %d x %d samples for %d x %d samples, more than the "
                    "%lld blocks daybake checks (one per 256 samples of the image size limit; raise it with --max-image-samples)",
-                   path, blocks, bw, bh, W, rows, cap);
+                   what, path, blocks, bw, bh, W, rows, cap);
 
   const char *cname = uncompressed ? "uncompressed" : comp;
   double total = 0;
@@ -148,26 +151,27 @@ daybake_status terrain_tiff_check_blocks(GDALDatasetH ds, const char *path, int 
         double count = parse_u64(GDALGetMetadataItem(bb, key, "TIFF"));
         if (count <= 0 && oiio) /* libtiff, under OpenImageIO, refuses a strip or tile of 0 bytes */
           return db_fail(err, DAYBAKE_E_FORMAT,
-                         "terrain: heightmap '%s': TIFF block (%lld, %lld) of band %d is absent (byte count 0, as GDAL writes "
+                         "%s '%s': TIFF block (%lld, %lld) of band %d is absent (byte count 0, as GDAL writes "
                          "empty blocks of SPARSE_OK files), which OpenImageIO cannot read: write every block (gdal_translate "
-                         "without -co SPARSE_OK=TRUE) or georeference the file so that GDAL reads it", path, bx, by, bi);
+                         "without -co SPARSE_OK=TRUE)%s", what, path, bx, by, bi,
+                         strncmp(what, "terrain", 7) ? "" : " or georeference the file so that GDAL reads it");
         if (count <= 0) continue; /* absent: GDAL reads it as nodata, see above */
         snprintf(key, sizeof key, "BLOCK_OFFSET_%lld_%lld", bx, by);
         double offset = parse_u64(GDALGetMetadataItem(bb, key, "TIFF"));
         if (offset < 0 || offset > fsize || count > fsize - offset)
           return db_fail(err, DAYBAKE_E_FORMAT,
-                         "terrain: heightmap '%s': TIFF block (%lld, %lld) of band %d declares %.0f bytes at byte %.0f, past "
-                         "the end of the %.0f-byte file (truncated or corrupt)", path, bx, by, bi, count, offset, fsize);
+                         "%s '%s': TIFF block (%lld, %lld) of band %d declares %.0f bytes at byte %.0f, past "
+                         "the end of the %.0f-byte file (truncated or corrupt)", what, path, bx, by, bi, count, offset, fsize);
         if (ratio > 0 && decoded > ratio * count) {
           if (uncompressed)
             return db_fail(err, DAYBAKE_E_FORMAT,
-                           "terrain: heightmap '%s': uncompressed TIFF block (%lld, %lld) of band %d stores %.0f bytes, less "
+                           "%s '%s': uncompressed TIFF block (%lld, %lld) of band %d stores %.0f bytes, less "
                            "than the %.0f bytes of its %d x %lld samples (truncated or corrupt)",
-                           path, bx, by, bi, count, decoded, bw, brows);
+                           what, path, bx, by, bi, count, decoded, bw, brows);
           return db_fail(err, DAYBAKE_E_FORMAT,
-                         "terrain: heightmap '%s': %s TIFF block (%lld, %lld) of band %d declares %.0f bytes (%d x %lld "
+                         "%s '%s': %s TIFF block (%lld, %lld) of band %d declares %.0f bytes (%d x %lld "
                          "samples) decoded from %.0f stored bytes, more than %s's maximum expansion of %.0f:1 allows (corrupt)",
-                         path, cname, bx, by, bi, decoded, bw, brows, count, cname, ratio);
+                         what, path, cname, bx, by, bi, decoded, bw, brows, count, cname, ratio);
         }
         total += decoded;
       }
@@ -175,33 +179,58 @@ daybake_status terrain_tiff_check_blocks(GDALDatasetH ds, const char *path, int 
   }
   if (ratio > 0 && total > ratio * fsize)
     return db_fail(err, DAYBAKE_E_FORMAT,
-                   "terrain: heightmap '%s': its %s TIFF blocks declare %.0f decoded bytes from a %.0f-byte file, more than "
-                   "%s%.0f:1 allows (blocks sharing their bytes: corrupt)", path, cname, total, fsize,
+                   "%s '%s': its %s TIFF blocks declare %.0f decoded bytes from a %.0f-byte file, more than "
+                   "%s%.0f:1 allows (blocks sharing their bytes: corrupt)", what, path, cname, total, fsize,
                    uncompressed ? "" : "its codec's maximum expansion of ", ratio);
   return DAYBAKE_OK;
 }
 
-daybake_status terrain_tiff_check_file(const char *path, long long max_samples, daybake_error *err) {
-  int fd = -1;
-  daybake_error ignored;
-  if (db_open_regular(path, 0, 0, &fd, NULL, &ignored) != DAYBAKE_OK) return DAYBAKE_OK; /* the reader says why */
-  unsigned char m[4];
-  ssize_t n = read(fd, m, 4);
-  close(fd);
-  if (n != 4 || !(!memcmp(m, "II*\0", 4) || !memcmp(m, "MM\0*", 4) || !memcmp(m, "II+\0", 4) || !memcmp(m, "MM\0+", 4)))
-    return DAYBAKE_OK;
+/* Opens `name` (path, /proc/self/fd/N or GTIFF_DIR:k:either) with GDAL's GTiff driver alone and
+ * checks its first band as OpenImageIO reads it. */
+static daybake_status check_opened(const char *what, const char *path, const char *name, int dir, long long max_samples,
+                                   daybake_error *err) {
   db_gdal_msgs msgs;
   db_gdal_begin(&msgs);
   static const char *const gtiff[] = {"GTiff", NULL};
-  GDALDatasetH ds = GDALOpenEx(path, GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, gtiff, NULL, NULL);
+  GDALDatasetH ds = GDALOpenEx(name, GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR, gtiff, NULL, NULL);
   daybake_status st;
-  if (!ds)
-    st = db_fail(err, DAYBAKE_E_FORMAT, "terrain: heightmap '%s' is a TIFF that GDAL cannot open to check its blocks: %s", path,
+  if (!ds && dir > 0)
+    st = db_fail(err, DAYBAKE_E_FORMAT, "%s '%s' is a TIFF whose subimage %d GDAL cannot open to check its blocks: %s", what,
+                 path, dir, db_gdal_text(&msgs));
+  else if (!ds)
+    st = db_fail(err, DAYBAKE_E_FORMAT, "%s '%s' is a TIFF that GDAL cannot open to check its blocks: %s", what, path,
                  db_gdal_text(&msgs));
   else {
-    st = terrain_tiff_check_blocks(ds, path, 1, 1, 0, -1, max_samples, err); /* as OpenImageIO reads it */
+    st = db_tiff_check_blocks(ds, what, path, 1, 1, 0, -1, max_samples, err); /* as OpenImageIO reads it */
     GDALClose(ds);
   }
   db_gdal_end();
   return st;
+}
+
+daybake_status db_tiff_check_file(const char *what, const char *path, int fd, int dir, long long max_samples,
+                                  daybake_error *err) {
+  unsigned char m[4];
+  ssize_t n;
+  if (fd >= 0) {
+    n = pread(fd, m, 4, 0);
+  } else {
+    daybake_error ignored;
+    if (db_open_regular(path, 0, 0, &fd, NULL, &ignored) != DAYBAKE_OK) return DAYBAKE_OK; /* the reader says why */
+    n = read(fd, m, 4);
+    close(fd);
+    fd = -1;
+  }
+  if (n != 4 || !(!memcmp(m, "II*\0", 4) || !memcmp(m, "MM\0*", 4) || !memcmp(m, "II+\0", 4) || !memcmp(m, "MM\0+", 4)))
+    return DAYBAKE_OK;
+  if (dir < 0) dir = 0;
+  /* Through the caller's descriptor when it has one, so the file checked is the file it decodes;
+   * directory dir + 1 of GDAL's 1-based GTIFF_DIR syntax for a later subimage. */
+  char file[32], name[8400];
+  snprintf(file, sizeof file, "/proc/self/fd/%d", fd);
+  const char *base = fd >= 0 ? file : path;
+  int len = dir > 0 ? snprintf(name, sizeof name, "GTIFF_DIR:%d:%s", dir + 1, base) : snprintf(name, sizeof name, "%s", base);
+  if (len < 0 || (size_t)len >= sizeof name)
+    return db_fail(err, DAYBAKE_E_INVALID, "%s '%s': path too long to check the TIFF's blocks", what, path);
+  return check_opened(what, path, name, dir, max_samples, err);
 }
