@@ -201,7 +201,9 @@ static daybake_status check_opened(const char *what, const char *path, const cha
     st = db_fail(err, DAYBAKE_E_FORMAT, "%s '%s' is a TIFF that GDAL cannot open to check its blocks: %s", what, path,
                  db_gdal_text(&msgs));
   else {
-    st = db_tiff_check_blocks(ds, what, path, 1, 1, 0, -1, max_samples, err); /* as OpenImageIO reads it */
+    char label[96];
+    if (dir > 0) snprintf(label, sizeof label, "subimage %d of %s", dir, what);
+    st = db_tiff_check_blocks(ds, dir > 0 ? label : what, path, 1, 1, 0, -1, max_samples, err); /* as OpenImageIO reads it */
     GDALClose(ds);
   }
   db_gdal_end();

@@ -2,7 +2,11 @@
 # `daybake shade` and `daybake bake` (whole map and a --tile part, whose terrain is read in GDAL
 # windows) with a message naming the file, a non-zero exit and no output: the fuzz corpus's 509-byte
 # TIFF declaring 64772 x 4100 samples, and GeoTIFF / plain TIFF corners of the shipped DEM cut short.
-# The uncut files still bake. (The library side, every layout: tests/terrain/test_tiff_blocks.c.)
+# The uncut files still bake. Then TIFF frames: `daybake verify` and `daybake merge` refuse, naming
+# the file, a frame of a .tif image sequence replaced by the corpus TIFF or by one declaring 1 GiB of
+# float samples in deflate strips that all share one ~1 KB stream (which OpenImageIO would decode
+# whole), as the only or the second subimage; merge then writes nothing. (The library side, every
+# layout: tests/terrain/test_tiff_blocks.c.)
 source "$(dirname "$0")/common.sh"
 command -v gdal_translate >/dev/null || skip "gdal_translate not found (Debian gdal-bin)"
 t=$(scratch tiff_blocks)
@@ -40,4 +44,62 @@ for f in geo geo_deflate plain; do
   "$DAYBAKE_BIN" bake "${quick[@]}" --set "terrain.heightmap=$t/$f.tif" --set terrain.cell_size=30 --out "$t/okt_$f" --tile 1/2 ||
     fail "tile bake of the valid $f.tif"
 done
-echo "ok: the corpus TIFF and cut TIFFs refused by shade and bake (whole and tiled), the uncut ones baked"
+# -- TIFF frames: verify and merge
+py() { python3 - "$@"; }
+# A float32 TIFF of 16384 x 16384 samples (the default image size limit) in 1024 deflate strips of
+# 16 rows, all at one stream of 1 MiB of zeros: 1 GiB to decode from ~10 KB. "two": the same as
+# the second subimage of a valid 4 x 4 TIFF.
+for mode in one two; do py "$t/shared_$mode.tif" "$mode" <<'PY'; done
+import struct, sys, zlib
+def ifd(entries, at, next_ifd):  # (tag, type 3/4, values); values over 4 bytes follow the IFD
+    out, extra, extra_at = b"", b"", at + 2 + 12 * len(entries) + 4
+    for tag, typ, vals in sorted(entries):
+        data = b"".join(struct.pack("<H" if typ == 3 else "<I", v) for v in vals)
+        if len(data) <= 4: field = data.ljust(4, b"\0")
+        else: field, extra = struct.pack("<I", extra_at + len(extra)), extra + data
+        out += struct.pack("<HHI", tag, typ, len(vals)) + field
+    return struct.pack("<H", len(entries)) + out + struct.pack("<I", next_ifd) + extra
+def page(w, h, rps, comp, offsets, counts):
+    return [(256, 4, [w]), (257, 4, [h]), (258, 3, [32]), (259, 3, [comp]), (262, 3, [1]), (273, 4, offsets),
+            (277, 3, [1]), (278, 4, [rps]), (279, 4, counts), (284, 3, [1]), (339, 3, [3])]
+buf = bytearray(b"II*\0\0\0\0\0")
+def add(b):
+    at = len(buf); buf.extend(b + b"\0" * (len(b) % 2)); return at
+blob = zlib.compress(bytes(16384 * 4 * 16), 9)
+hostile = page(16384, 16384, 16, 8, [add(blob)] * 1024, [len(blob)] * 1024)
+first = len(buf)
+if sys.argv[2] == "two":
+    small = page(4, 4, 4, 1, [0], [64])
+    small[5] = (273, 4, [add(bytes(64))])
+    first = len(buf)
+    second = first + len(ifd(small, first, 0))
+    buf += ifd(small, first, second) + ifd(hostile, second, 0)
+else:
+    buf += ifd(hostile, first, 0)
+buf[4:8] = struct.pack("<I", first)
+open(sys.argv[1], "wb").write(buf)
+PY
+seq=(--set terrain.size=32 --set sun.step=150 --set output.images=frames/f_%02d.tif --set output.video=
+     --set output.texture_array=)
+"$DAYBAKE_BIN" bake "${seq[@]}" --quiet --out "$t/v"
+"$DAYBAKE_BIN" verify "$t/v/manifest.json" >/dev/null || fail "a TIFF image sequence does not verify"
+for f in "$corpus" "$t/shared_one.tif" "$t/shared_two.tif"; do
+  case $f in "$corpus") why="maximum expansion of 1032:1" ;; *) why="blocks sharing their bytes" ;; esac
+  cp "$t/v/frames/f_01.tif" "$t/good.tif"; cp "$f" "$t/v/frames/f_01.tif"
+  run timeout 30 "$DAYBAKE_BIN" verify "$t/v/manifest.json"
+  [ "$rc" = 1 ] && grep -qF "'$t/v/frames/f_01.tif'" "$t/out.txt" && grep -q "$why" "$t/out.txt" ||
+    fail "verify of a hostile TIFF frame ($f): rc $rc, $(cat "$t/out.txt" "$t/err.txt")"
+  cp "$t/good.tif" "$t/v/frames/f_01.tif"
+done
+grep -q "subimage 1 of image" "$t/out.txt" || fail "the second subimage is not named: $(cat "$t/out.txt")"
+"$DAYBAKE_BIN" plan "${seq[@]}" --ranges 2 --out "$t/m" >/dev/null 2>&1
+bash "$t/m/jobs.txt"
+part=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["jobs"][1]["out"])' "$t/m/plan.json")
+frame=$(ls "$part"/frames/*.tif | head -1)
+cp "$t/shared_one.tif" "$frame"
+run timeout 30 "$DAYBAKE_BIN" merge "$t/m"
+[ "$rc" = 3 ] && grep -qF "'$frame'" "$t/err.txt" && grep -q "blocks sharing their bytes" "$t/err.txt" ||
+  fail "merge of a part with a hostile TIFF frame: rc $rc, $(cat "$t/err.txt")"
+[ ! -e "$t/m/manifest.json" ] && [ ! -e "$t/m/frames" ] || fail "a refused merge wrote $(ls "$t/m")"
+echo "ok: the corpus TIFF and cut TIFFs refused by shade and bake (whole and tiled), the uncut ones baked;"\
+  "hostile TIFF frames refused by verify and merge"
