@@ -35,10 +35,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   daybake_terrain_options opt;
   daybake_terrain_options_default(&opt);
   opt.cell_size = 30.0;
-  /* A few hundred bytes of TIFF may declare up to the default limit (16384^2 samples), which a
-   * sanitized build decodes and converts for longer than libFuzzer's 30 s per input: the fuzzer is
-   * after parsing faults, so it runs at 4 M samples; the default limit's own refusals are tested by
-   * tests/cli/hostile_inputs.sh. */
+  /* A few hundred bytes of TIFF declaring up to the default limit (16384^2 samples) in strips of
+   * Deflate, LZW, PackBits, ZSTD or LZMA, or uncompressed, are now refused before decoding by the
+   * block check (src/core/tiff_check.c: no block may declare more than its codec can expand to).
+   * The codecs it cannot bound (JPEG, LERC, WebP, JPEG XL, CCITT, ...) can still store constant
+   * blocks of any size in a few bytes, which a sanitized build decodes and converts for longer
+   * than libFuzzer's 30 s per input: the fuzzer is after parsing faults, so it still runs at 4 M
+   * samples; the default limit's own refusals are tested by tests/cli/hostile_inputs.sh and
+   * tests/cli/tiff_blocks.sh. */
   opt.max_samples = 1LL << 22;
   daybake_heightmap hm;
   daybake_error err = {0};
