@@ -82,7 +82,8 @@ daybake_status db_exr_check_header(const char *path, int fd, long long max_sampl
  * through fd when fd >= 0 (the descriptor the reader decodes, so the file checked is the file
  * decoded), else by path. Errors read "WHAT 'PATH': ..." (what: "terrain: heightmap", "image"):
  * DAYBAKE_E_FORMAT for a block past the end of the file or declaring more than its codec can
- * expand to, or a TIFF GDAL cannot open (with GDAL's reason); any other file passes. */
+ * expand to, or a TIFF GDAL cannot open (with GDAL's reason); DAYBAKE_E_INVALID for more blocks
+ * than the check visits (max_samples / 256, 0 = the default); any other file passes. */
 daybake_status db_tiff_check_file(const char *what, const char *path, int fd, int dir, long long max_samples,
                                   daybake_error *err);
 

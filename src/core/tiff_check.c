@@ -1,7 +1,8 @@
-/* TIFF files checked block by block before their image is allocated (heightmaps, and the frames verify
- * and merge decode, through every reader of OpenImageIO's: src/encode/oiio_image.cpp): a 509-byte TIFF declaring
- * 64772 x 4100 samples (within the sample limit) in deflate strips of 12 bytes had the loader
- * allocate and decode ~1 GB (tests/fuzz/corpus/heightmap). The strips or tiles a read touches are
+/* TIFF files checked block by block before their image is allocated: heightmaps (both readers), and
+ * every subimage of the frames verify and merge decode (src/encode/oiio_image.cpp's reader). A
+ * 509-byte TIFF declaring 64772 x 4100 samples (within the sample limit) in deflate strips of 12
+ * bytes had the heightmap loader allocate and decode ~1 GB (tests/fuzz/corpus/heightmap); a 10 KB
+ * frame whose strips all share one deflate stream had verify decode 1 GiB. The strips or tiles a read touches are
  * taken from GDAL's GTiff driver (the band's TIFF metadata domain: BLOCK_OFFSET_x_y and
  * BLOCK_SIZE_x_y, read through libtiff's on-demand strile arrays, so no whole array is loaded;
  * the dataset's COMPRESSION in IMAGE_STRUCTURE), not from a TIFF parser of daybake's own. Each
