@@ -56,12 +56,23 @@
 #define SF_TILE 16
 /* Roughness (sf_band_scale) at and above which the marginal band is the full one (SF_TAU_*). */
 #define SF_ROUGH_REF 0.3
+/* Regions of the map's band (sf_band_scale): their side in samples; how much rougher than the
+ * map's a region's r must be to widen its own band; the weight of the map's r in a region's r,
+ * in samples at the map's mean slope per sample of the region. */
+#define SF_BAND_BLOCK 64
+#define SF_BAND_ROUGHER 2.0
+#define SF_BAND_PRIOR 0.25
 
 typedef struct sf_state {
   float *ht;      /* transposed heights: ht[i * H + j] = h[j * W + i] (x-major frames) */
   float *nanline; /* max(W, H) NaNs: the line beyond an open map's sun-side edge */
   surf_blockmax bm; /* block maxima for the exact walks of marginal samples */
   double band_scale; /* sf_band_scale: the marginal band's spread, bend and metres terms scale by it */
+  /* per SF_BAND_BLOCK^2 region (bw x bh, row-major) the scale its band's terms are multiplied by:
+   * band_scale, or more where the region or a neighbour is much rougher than the map (see
+   * sf_band_scale); NULL where no region is (a map uniformly smooth or rough: one band). */
+  float *region_scale;
+  int bw, bh;
 } sf_state;
 
 static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) {
@@ -69,8 +80,12 @@ static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) 
   size_t n = (size_t)(width > height ? width : height);
   /* transposed heights, block maxima, the NaN line; per frame 11 padded lines (ring of (H, D),
    * accumulators, result) and the column ring of x-major frames */
+  /* per region of the band: its scale twice (before and after its neighbours'), its sums while
+   * they are made, a flag per frame */
+  const size_t regions = ((size_t)width / SF_BAND_BLOCK + 1) * ((size_t)height / SF_BAND_BLOCK + 1);
   return (size_t)width * (size_t)height * sizeof(float) + surf_blockmax_bytes(width, height) + n * sizeof(float) +
-         (11 * (n + 10) + SF_TILE * n) * sizeof(float); /* lines padded by K + 4 = 5 a side */
+         (11 * (n + 10) + SF_TILE * n) * sizeof(float) /* lines padded by K + 4 = 5 a side */ +
+         regions * (2 * sizeof(float) + 3 * sizeof(double) + 1);
 }
 
 /* The marginal band's scale for this map: r = (mean |second difference|) / (mean |first
@@ -81,31 +96,89 @@ static size_t sf_bytes(int width, int height, const daybake_trace_options *opt) 
  * There the shadow heights of neighbouring rays are smooth between the rays too, so the far
  * estimate errs far less than the band's terms assume, and fewer samples lie near a shadow edge
  * per sample of the map, so the same disagreement bound allows a narrower band. Only ever
- * narrower than the full band: a map rough at the cell scale keeps it. Rows are summed
- * separately and added in order, so that the value does not depend on the thread count. */
-static double sf_band_scale(const daybake_heightmap *hm, int threads) {
+ * narrower than the full band: a map rough at the cell scale keeps it.
+ * One figure for a map smooth in one part and rough in another gave the rough part the smooth
+ * part's band: a generated map upsampled 4 x to 2049^2 with rough relief over a tenth of it (the
+ * map's r 0.17, its band 0.32 of the full one) disagreed on 0.200% of the rough part's sun-facing
+ * samples at 290 / 20 degrees, against 0.063% with the full band. So each SF_BAND_BLOCK^2 region
+ * much rougher than the map (st->region_scale) gets its own band, and its neighbours get it too.
+ * Rows are summed separately and added in order (a region's rows by one thread), so that no value
+ * depends on the thread count. */
+static double sf_scale_of(double r) {
+  const double q = r / SF_ROUGH_REF;
+  return q < 1.0 ? q * q : 1.0;
+}
+
+static double sf_band_scale(const daybake_heightmap *hm, int threads, sf_state *st) {
   const long W = hm->width, H = hm->height;
   if (W < 3 || H < 3) return 1.0;
+  const long B = SF_BAND_BLOCK, bw = (W + B - 1) / B, bh = (H + B - 1) / B;
   double *rs = malloc((size_t)H * 2 * sizeof(double));
-  if (!rs) return 1.0; /* the band as at native resolution: only slower */
+  double *rb = calloc((size_t)(bw * bh) * 3, sizeof(double)); /* per region: its two sums, its samples */
+  if (!rs || !rb) { free(rs); free(rb); return 1.0; } /* the band as at native resolution: only slower */
+  /* One thread per row of regions, so that each region's sums, too, are added in row order. */
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (long j = 1; j < H - 1; j++) {
-    double a = 0, b = 0;
-    const float *r = hm->h + (size_t)j * (size_t)W;
-    for (long i = 1; i < W - 1; i++) {
-      const double c = r[i], xm = r[i - 1], xp = r[i + 1], ym = r[i - W], yp = r[i + W];
-      const double s = fabs(xp - 2.0 * c + xm) + fabs(yp - 2.0 * c + ym), f = 0.5 * (fabs(xp - xm) + fabs(yp - ym));
-      if (s == s && f == f) { a += s; b += f; }
+  for (long by = 0; by < bh; by++)
+    for (long j = by * B > 1 ? by * B : 1; j < (by + 1) * B && j < H - 1; j++) {
+      double a = 0, b = 0;
+      const float *r = hm->h + (size_t)j * (size_t)W;
+      for (long bx = 0; bx < bw; bx++) {
+        double ra = 0, rf = 0, rn = 0;
+        for (long i = bx * B > 1 ? bx * B : 1; i < (bx + 1) * B && i < W - 1; i++) {
+          const double c = r[i], xm = r[i - 1], xp = r[i + 1], ym = r[i - W], yp = r[i + W];
+          const double s = fabs(xp - 2.0 * c + xm) + fabs(yp - 2.0 * c + ym), f = 0.5 * (fabs(xp - xm) + fabs(yp - ym));
+          if (s == s && f == f) { a += s; b += f; ra += s; rf += f; rn += 1.0; }
+        }
+        double *q = rb + 3 * (by * bw + bx);
+        q[0] += ra;
+        q[1] += rf;
+        q[2] += rn;
+      }
+      rs[2 * j] = a;
+      rs[2 * j + 1] = b;
     }
-    rs[2 * j] = a;
-    rs[2 * j + 1] = b;
-  }
-  double a = 0, b = 0;
+  double a = 0, b = 0, n = 0;
   for (long j = 1; j < H - 1; j++) { a += rs[2 * j]; b += rs[2 * j + 1]; }
+  for (long q = 0; q < bw * bh; q++) n += rb[3 * q + 2];
   free(rs);
-  if (!(b > 0)) return 1.0;
-  const double r = a / b / SF_ROUGH_REF;
-  return r < 1.0 ? r * r : 1.0;
+  if (!(b > 0)) { free(rb); return 1.0; }
+  const double rg = a / b, g = sf_scale_of(rg);
+  /* A region's r is pulled toward the map's by a prior of SF_BAND_PRIOR of its samples at the
+   * map's mean first difference, so that a nearly flat region (whose centimetres of slope are
+   * mostly the rounding of the stored heights: r up to 1) says little. It widens its band only
+   * where that r exceeds SF_BAND_ROUGHER times the map's: the regions of a map rough or smooth
+   * throughout vary less (at most 1.8 x on both DEMs resampled to 1024-4096^2 and on generated
+   * maps of 512-2048^2: those keep their one band and their bytes). */
+  float *rsc = malloc((size_t)(bw * bh) * sizeof(float));
+  int any = 0;
+  const double fm = b / n;
+  for (long q = 0; rsc && q < bw * bh; q++) {
+    const double *v = rb + 3 * q, prior = SF_BAND_PRIOR * v[2] * fm;
+    const double rq = (v[0] + rg * prior) / (v[1] + prior);
+    rsc[q] = (float)(v[1] > 0 && rq > SF_BAND_ROUGHER * rg ? sf_scale_of(rq) : g);
+    if (rsc[q] != (float)g) any = 1;
+  }
+  /* A sample's ray, and the casters that shape the shadow heights interpolated for it, run on
+   * into the next region: each region takes the widest band of itself and its eight neighbours
+   * (without them the rough part's edge regions, half smooth, kept the narrow band: 0.12% of the
+   * rough part against 0.04% at 1017^2). Out of memory: the regions' own bands. */
+  float *dil = any ? malloc((size_t)(bw * bh) * sizeof(float)) : NULL;
+  if (dil) {
+    for (long y = 0; y < bh; y++)
+      for (long x = 0; x < bw; x++) {
+        float m = rsc[y * bw + x];
+        for (long yy = y > 0 ? y - 1 : 0; yy <= y + 1 && yy < bh; yy++)
+          for (long xx = x > 0 ? x - 1 : 0; xx <= x + 1 && xx < bw; xx++)
+            if (rsc[yy * bw + xx] > m) m = rsc[yy * bw + xx];
+        dil[y * bw + x] = m;
+      }
+    free(rsc);
+    rsc = dil;
+  }
+  free(rb);
+  if (any) { st->region_scale = rsc; st->bw = (int)bw; st->bh = (int)bh; }
+  else free(rsc); /* out of memory too: the map's one band, as before */
+  return g;
 }
 
 static daybake_status sf_create(const daybake_heightmap *hm, const daybake_trace_options *opt, void **state,
@@ -129,7 +202,7 @@ static daybake_status sf_create(const daybake_heightmap *hm, const daybake_trace
     for (size_t ib = 0; ib < W; ib += 32)
       for (size_t j = (size_t)jb; j < H && j < (size_t)jb + 32; j++)
         for (size_t i = ib; i < W && i < ib + 32; i++) st->ht[i * H + j] = hm->h[j * W + i];
-  st->band_scale = sf_band_scale(hm, trace_threads(opt));
+  st->band_scale = sf_band_scale(hm, trace_threads(opt), st);
   *state = st;
   return DAYBAKE_OK;
 }
@@ -139,6 +212,7 @@ static void sf_destroy(void *state) {
   if (!st) return;
   free(st->ht);
   free(st->nanline);
+  free(st->region_scale);
   surf_blockmax_free(&st->bm);
   free(st);
 }
@@ -444,6 +518,12 @@ typedef struct sf_ctx {
   float *none_h, *zero_d;           /* the line before the first: no surface, D = 0 */
   float *Vs, *Bv, *Bu, *Bs, *M;     /* scratch visibility; near best, where, slope; marginal flags */
   float *buf, *ring, *visibility;
+  /* The regions' bands (sf_band_regions): the scale per region (NULL: the map's one band),
+   * whether a line of regions across the major axis has the map's (major_one), and the band's
+   * unscaled terms. */
+  const float *scale;
+  unsigned char *major_one;
+  float band_a, band_b, band_c;
 } sf_ctx;
 
 /* The marginal band's constants (see SF_TAU_SPREAD); none where the far point lies on a sample
@@ -459,6 +539,28 @@ static void sf_frame_band(sf_frame *fr, const daybake_heightmap *hm, double band
   fr->tau_b *= (float)band_scale;
   fr->tau_c *= (float)band_scale;
   if (fr->w == 0.0f || fr->w == 1.0f) { fr->tau_a = 0.0f; fr->tau_c = 0.0f; fr->tau_b = -1.0f; }
+}
+
+/* The regions' bands for one frame: the band's unscaled terms (sf_frame_band's, so that a run of the
+ * map's own scale gets its constants bit for bit) and, per line of regions across the major axis,
+ * whether all its regions have the map's band (major_one: the line then runs as one, as before). */
+static daybake_status sf_band_regions(sf_ctx *cx, const daybake_heightmap *hm, daybake_error *err) {
+  const sf_state *st = cx->st;
+  const double relief_scale = hm->hmax > hm->hmin ? ((double)hm->hmax - (double)hm->hmin) / 4356.0 : 1.0;
+  cx->band_a = (float)SF_TAU_SPREAD;
+  cx->band_b = (float)(SF_TAU_METRES * relief_scale);
+  cx->band_c = (float)SF_TAU_BEND;
+  const int B = SF_BAND_BLOCK, nmb = (cx->nm + B - 1) / B, nqb = (cx->nn + B - 1) / B, bw = st->bw;
+  cx->major_one = db_alloc((size_t)nmb, 1, err);
+  if (!cx->major_one) return DAYBAKE_E_NOMEM;
+  cx->scale = st->region_scale;
+  const float g = (float)st->band_scale;
+  for (int mb = 0; mb < nmb; mb++) {
+    int one = 1;
+    for (int q = 0; q < nqb && one; q++) one = cx->scale[cx->g.x_major ? q * bw + mb : mb * bw + q] == g;
+    cx->major_one[mb] = (unsigned char)one;
+  }
+  return DAYBAKE_OK;
 }
 
 /* The per-line buffers, padded by K + 4 a side: nslot rings of (H, D), the "no surface" line,
@@ -563,8 +665,7 @@ static void sf_line_target(const sf_ctx *cx, sf_chunk *cc, sf_line *ln) {
 }
 
 /* Samples [a, b) near the line's ends: every index through the edge mode, scalar. */
-static void sf_line_edges(const sf_ctx *cx, const sf_line *ln, int a, int b) {
-  const sf_frame *fr = &cx->fr;
+static void sf_line_edges(const sf_ctx *cx, const sf_frame *fr, const sf_line *ln, int a, int b) {
   const int nn = cx->nn;
   const daybake_edge edge = cx->edge;
   for (int n = a; n < b; n++) {
@@ -591,10 +692,10 @@ static void sf_line_edges(const sf_ctx *cx, const sf_line *ln, int a, int b) {
 
 /* The interior through the widest vector kernel that applies (hard shadows, one near piece);
  * returns where the scalar loop takes over, and sets *any_marginal for [v_lo, that). */
-static int sf_line_vector(const sf_ctx *cx, const sf_line *ln, int v_lo, int v_hi, int *any_marginal) {
+static int sf_line_vector(const sf_ctx *cx, const sf_frame *fr, const sf_line *ln, int v_lo, int v_hi,
+                          int *any_marginal) {
   int v_from = v_lo;
 #ifdef SF_VEC
-  const sf_frame *fr = &cx->fr;
   if (fr->K == 1 && !cx->soft && fr->np == 1) {
     const float *L0 = ln->Ls[0], *L1 = ln->Ls[1], *Hp = ln->Hp + fr->o, *Dp = ln->Dp + fr->o;
 #ifdef SF_WIDE
@@ -609,15 +710,14 @@ static int sf_line_vector(const sf_ctx *cx, const sf_line *ln, int v_lo, int v_h
                           any_marginal);
   }
 #else
-  (void)cx; (void)ln; (void)v_hi; (void)any_marginal;
+  (void)cx; (void)fr; (void)ln; (void)v_hi; (void)any_marginal;
 #endif
   return v_from;
 }
 
 /* The interior the kernels left (soft shadows, several pieces, no SSE2): pieces outer, samples
  * inner, then the far field. */
-static void sf_line_scalar(const sf_ctx *cx, const sf_line *ln, int v_from, int v_hi) {
-  const sf_frame *fr = &cx->fr;
+static void sf_line_scalar(const sf_ctx *cx, const sf_frame *fr, const sf_line *ln, int v_from, int v_hi) {
   float *restrict bv = cx->Bv, *restrict bu = cx->Bu, *restrict bs = cx->Bs;
   for (int n = v_from; n < v_hi; n++) { bv[n] = SF_NONE; bu[n] = 0.0f; bs[n] = SF_NONE; }
   for (int q = 0; q < fr->np; q++) {
@@ -699,6 +799,33 @@ static void sf_line_soft(const sf_ctx *cx, const sf_line *ln, int n_begin, int n
   }
 }
 
+/* Chunk cc of a line whose regions' bands differ (sf_band_regions), run by run of regions with the
+ * same scale, each with the frame's constants for that band (the kernels and the scalar paths
+ * are the same per sample, so where a run ends changes no byte). */
+static void sf_line_regions(const sf_ctx *cx, const sf_line *ln, const sf_chunk *cc) {
+  const long B = SF_BAND_BLOCK, mb = ln->mv / B;
+  const int bw = cx->st->bw;
+  for (int a = cc->n_begin; a < cc->n_end;) {
+    const long q = a / B;
+    const float s = cx->scale[cx->g.x_major ? q * bw + mb : mb * bw + q];
+    long qe = q + 1;
+    while (qe * B < cc->n_end && cx->scale[cx->g.x_major ? qe * bw + mb : mb * bw + qe] == s) qe++;
+    const int b = qe * B < cc->n_end ? (int)(qe * B) : cc->n_end;
+    sf_frame fr = cx->fr;
+    fr.tau_a = cx->band_a * s;
+    fr.tau_b = cx->band_b * s;
+    fr.tau_c = cx->band_c * s;
+    const int lo = a > cc->v_lo ? a : cc->v_lo, hi = b < cc->v_hi ? b : cc->v_hi;
+    if (lo < hi) {
+      sf_line_edges(cx, &fr, ln, a, lo);
+      int unused = 0;
+      sf_line_scalar(cx, &fr, ln, sf_line_vector(cx, &fr, ln, lo, hi, &unused), hi);
+      sf_line_edges(cx, &fr, ln, hi, b);
+    } else sf_line_edges(cx, &fr, ln, a, b);
+    a = b;
+  }
+}
+
 /* Chunk cc of line k: near field and far field of every sample, then the walks of the marginal
  * ones (hard) or the disk fraction (soft). */
 static void sf_chunk_line(const sf_ctx *cx, sf_chunk *cc, long k) {
@@ -706,12 +833,18 @@ static void sf_chunk_line(const sf_ctx *cx, sf_chunk *cc, long k) {
   sf_line_init(cx, k, &ln);
   sf_line_target(cx, cc, &ln);
   const int n_begin = cc->n_begin, n_end = cc->n_end, v_lo = cc->v_lo, v_hi = cc->v_hi;
-  sf_line_edges(cx, &ln, n_begin, v_lo);
-  sf_line_edges(cx, &ln, v_hi, n_end);
-  int any_marginal = 0;
-  const int v_done = sf_line_vector(cx, &ln, v_lo, v_hi, &any_marginal); /* [v_lo, v_done) told any_marginal */
-  sf_line_scalar(cx, &ln, v_done, v_hi);
   const int checks = ln.in_map && !cx->soft && cx->fr.tau_b >= 0;
+  if (checks && cx->scale && !cx->major_one[ln.mv / SF_BAND_BLOCK]) {
+    sf_line_regions(cx, &ln, cc);
+    sf_line_walks(cx, &ln, n_begin, n_end);
+    cc->next = k + 1;
+    return;
+  }
+  sf_line_edges(cx, &cx->fr, &ln, n_begin, v_lo);
+  sf_line_edges(cx, &cx->fr, &ln, v_hi, n_end);
+  int any_marginal = 0;
+  const int v_done = sf_line_vector(cx, &cx->fr, &ln, v_lo, v_hi, &any_marginal); /* [v_lo, v_done) told any_marginal */
+  sf_line_scalar(cx, &cx->fr, &ln, v_done, v_hi);
   if (checks)
     for (int n = n_begin; n < n_end && !any_marginal; n++) {
       if (n == v_lo) n = v_done;
@@ -809,7 +942,11 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   cx.nsteps = (long)cx.nm + ext;
   cx.heights = cx.g.x_major ? st->ht : hm->h;
   cx.isa = sf_isa(opt->max_isa);
-  if (sf_buffers_alloc(&cx, err) != DAYBAKE_OK) return DAYBAKE_E_NOMEM;
+  if (st->region_scale && !cx.soft && cx.fr.tau_b >= 0 && sf_band_regions(&cx, hm, err) != DAYBAKE_OK) {
+    free(cx.major_one);
+    return DAYBAKE_E_NOMEM;
+  }
+  if (sf_buffers_alloc(&cx, err) != DAYBAKE_OK) { free(cx.major_one); return DAYBAKE_E_NOMEM; }
 
   int nthreads = trace_threads(opt);
   if (nthreads > cx.nn / 256) nthreads = cx.nn / 256 > 1 ? cx.nn / 256 : 1;
@@ -830,6 +967,7 @@ static daybake_status sf_shadow(void *state, const daybake_heightmap *hm, const 
   }
   free(cx.buf);
   free(cx.ring);
+  free(cx.major_one);
   return s == DAYBAKE_OK ? DAYBAKE_OK : DAYBAKE_E_NOMEM;
 }
 
