@@ -114,15 +114,20 @@ static daybake_heightmap mixed_map(int n0, int f, int island, double rough_relie
 }
 
 /* % of sun-facing samples where sweepfast and the reference disagree: out[0] on the rough part,
- * out[1] on the smooth part, out[2] on the whole map. */
+ * out[1] on the smooth part, out[2] on the whole map; out[3] the sweepfast frame's milliseconds. */
 static void disagreement_by_part(const daybake_heightmap *hm, const unsigned char *mask, double az, double el,
-                                 double out[3]) {
+                                 double out[4]) {
   const size_t n = (size_t)hm->width * (size_t)hm->height;
   float *a = malloc(n * 4), *b = malloc(n * 4), *s = malloc(n * 4);
   daybake_trace_options o = scene_options(DAYBAKE_METHOD_SWEEPFAST, DAYBAKE_EDGE_OPEN);
   daybake_error err;
   memset(&err, 0, sizeof err);
-  CHECK(scene_trace(hm, &o, az, el, a) == DAYBAKE_OK);
+  daybake_tracer *t = NULL;
+  CHECK_OK(daybake_tracer_create(hm, &o, &t, &err), &err);
+  const double t0 = scene_now();
+  CHECK_OK(daybake_tracer_shadow(t, az, el, a, &err), &err);
+  out[3] = 1e3 * (scene_now() - t0); /* ms for the sweepfast frame alone */
+  daybake_tracer_destroy(t);
   o.method = DAYBAKE_METHOD_REFERENCE;
   CHECK(scene_trace(hm, &o, az, el, b) == DAYBAKE_OK);
   CHECK_OK(daybake_slope(hm, DAYBAKE_NORMAL_CENTRAL, o.edge, az, el, s, &err), &err);
@@ -155,11 +160,10 @@ static void measure(int n_target) {
     double worst[3] = {0, 0, 0};
     for (int a = 0; a < 4; a++)
       for (int e = 0; e < 5; e++) {
-        double d[3];
-        const double t0 = scene_now();
+        double d[4];
         disagreement_by_part(&hm, mask, azs[a], els[e], d);
-        printf("  az %5.1f el %2.0f: rough %.3f%%  smooth %.3f%%  whole %.3f%%  (%.1f s)\n", azs[a], els[e], d[0], d[1],
-               d[2], scene_now() - t0);
+        printf("  az %5.1f el %2.0f: rough %.3f%%  smooth %.3f%%  whole %.3f%%  (sweepfast %.0f ms)\n", azs[a], els[e],
+               d[0], d[1], d[2], d[3]);
         fflush(stdout);
         for (int q = 0; q < 3; q++) worst[q] = fmax(worst[q], d[q]);
       }
@@ -178,7 +182,7 @@ static void check_island(void) {
   daybake_heightmap hm = mixed_map(128, 8, 1, 400.0, &mask);
   const double set[][2] = {{290, 45}, {290, 20}, {213.7, 20}};
   for (int q = 0; q < 3; q++) {
-    double d[3];
+    double d[4];
     disagreement_by_part(&hm, mask, set[q][0], set[q][1], d);
     fprintf(stderr, "mixed island %dx%d az %5.1f el %2.0f: rough part %.3f%%, smooth part %.3f%%, whole %.3f%%\n",
             hm.width, hm.height, set[q][0], set[q][1], d[0], d[1], d[2]);
