@@ -18,7 +18,8 @@
  * estimate decides and lies within its own uncertainty of h(p) (a band of SF_TAU_SPREAD times the
  * two neighbours' disagreement, where their maxima are not in their first cell, plus SF_TAU_BEND
  * times the cubic and linear interpolations' disagreement, plus SF_TAU_METRES; narrower on a map
- * that is smooth within a cell, sf_band_scale), the sample's ray
+ * that is smooth within a cell, wider again in its regions much rougher than the map,
+ * sf_band_scale), the sample's ray
  * is walked exactly (surface.c, block-maximum pyramid) and H is bounded by the answer; no walk is
  * needed where the far point lies on a sample (axes, diagonals), and soft shadows skip the walks.
  * Accuracy, walk rates and cost: README tables, `daybake bench`.
@@ -147,7 +148,7 @@ static double sf_band_scale(const daybake_heightmap *hm, int threads, sf_state *
    * map's mean first difference, so that a nearly flat region (whose centimetres of slope are
    * mostly the rounding of the stored heights: r up to 1) says little. It widens its band only
    * where that r exceeds SF_BAND_ROUGHER times the map's: the regions of a map rough or smooth
-   * throughout vary less (at most 1.8 x on both DEMs resampled to 1024-4096^2 and on generated
+   * throughout vary less (no region does on both DEMs resampled to 1024-4096^2 nor on generated
    * maps of 512-2048^2: those keep their one band and their bytes). */
   float *rsc = malloc((size_t)(bw * bh) * sizeof(float));
   int any = 0;
@@ -226,7 +227,8 @@ static void sf_destroy(void *state) {
  * neighbour's maximum lies beyond its own first cell, plus SF_TAU_BEND * |cubic - linear| (how far
  * H bends between the rays: where neighbouring rays see different casters the two interpolations
  * part, where H is merely steep across rays they agree), plus SF_TAU_METRES per 4356 m of relief,
- * all three times the map's sf_band_scale (1 on the native DEMs these figures were measured on).
+ * all three times the map's (or its region's) sf_band_scale (1 on the native DEMs these figures were
+ * measured on).
  * Measured worst disagreement on the real DEMs (Mont Blanc / Jacksboro) and walks per frame at
  * 4096^2, 290 deg, 10 deg: (2, 0, 1): 0.097 / 0.172%, 241k walks; (1, 2, 0.5): 0.114 / 0.130%,
  * 186k; (1, 3, 0.5): 0.099 / 0.108%, 199k; (0.75, 2.5, 0.5): 0.128 / 0.158%, 173k. */
