@@ -147,9 +147,9 @@ static daybake_status sink_ktx2_start(sink_ktx2 *s, const daybake_frame *frame, 
   return DAYBAKE_OK;
 }
 
-/* Grows the converted copy and the stored bytes to `values` samples. */
-static daybake_status ktx2_room(sink_ktx2 *s, size_t values, daybake_error *err) {
-  if (values > s->tmp_count) {
+/* Grows the stored bytes, and the converted copy when `copy` is set, to `values` samples. */
+static daybake_status ktx2_room(sink_ktx2 *s, size_t values, int copy, daybake_error *err) {
+  if (copy && values > s->tmp_count) {
     float *t = db_alloc(values, sizeof *t, err);
     if (!t) return DAYBAKE_E_NOMEM;
     free(s->tmp);
@@ -166,23 +166,29 @@ static daybake_status ktx2_room(sink_ktx2 *s, size_t values, daybake_error *err)
   return DAYBAKE_OK;
 }
 
-/* n texels of level l in linear light (in tmp, or copied there from lin): encoded to the output
- * space only now (filtered in linear light before), stored and appended to the level's file. */
+/* n texels of level l in linear light (lin: tmp, the frame's rows or a level): encoded to the
+ * output space only now (filtered in linear light before), stored and appended to the level's
+ * file. The conversion works on a copy in tmp; without one (a linear format) lin is stored as it
+ * is, with no copy of the frame. */
 static daybake_status ktx2_put(sink_ktx2 *s, int l, const float *lin, size_t n, daybake_error *err) {
   int ch = s->fmt.channels;
   size_t values = n * ch;
-  daybake_status st = ktx2_room(s, values, err);
+  daybake_status st = ktx2_room(s, values, s->color.proc != NULL, err);
   if (st != DAYBAKE_OK) return st;
-  if (lin != s->tmp) memcpy(s->tmp, lin, values * sizeof(float));
-  if ((st = db_sink_color_apply_inplace(&s->color, s->tmp, n, ch, err)) != DAYBAKE_OK)
-    return db_fail_prefix(err, st, "%s: ", s->path);
+  const float *enc = lin;
+  if (s->color.proc) {
+    if (lin != s->tmp) memcpy(s->tmp, lin, values * sizeof(float));
+    if ((st = db_sink_color_apply_inplace(&s->color, s->tmp, n, ch, err)) != DAYBAKE_OK)
+      return db_fail_prefix(err, st, "%s: ", s->path);
+    enc = s->tmp;
+  }
   if (s->fmt.half)
     for (size_t i = 0; i < values; i++) {
-      uint16_t hv = db_float_to_half(s->tmp[i]);
+      uint16_t hv = db_float_to_half(enc[i]);
       s->stored[2 * i] = (unsigned char)(hv & 0xff);
       s->stored[2 * i + 1] = (unsigned char)(hv >> 8);
     }
-  else db_quantize_u8(s->tmp, values, s->stored);
+  else db_quantize_u8(enc, values, s->stored);
   size_t bytes = values * (s->fmt.half ? 2 : 1);
   if (fwrite(s->stored, 1, bytes, s->level_file[l]) != bytes)
     return db_fail(err, DAYBAKE_E_IO, "%s: cannot write temp file %s: %s", s->path, s->level_path[l], strerror(errno));
@@ -207,20 +213,26 @@ static daybake_status sink_ktx2_add_rows(void *self, const daybake_frame *frame,
     return db_fail(err, DAYBAKE_E_INVALID, "%s: frame %d is one more than the %d layers announced", s->path,
                    frame->info.index, s->layers);
 
-  /* these rows of level 0 in linear light, in the format's channel layout */
+  /* these rows of level 0 in linear light, in the format's channel layout: grey rows of a grey
+   * format without mipmaps are the frame's own (ktx2_put copies them only to convert them) */
   size_t count = (size_t)s->width * rows;
   int ch = s->fmt.channels;
-  float *lin;
-  if (s->mipmaps) lin = s->base + (size_t)y0 * s->width * ch;
-  else if ((st = ktx2_room(s, count * ch, err)) != DAYBAKE_OK) return st;
-  else lin = s->tmp;
-  if (ch == 4) db_expand_rgba(pixels, count, frame->channels, lin);
-  else if (frame->channels == 1) memcpy(lin, pixels, count * sizeof(float));
-  else /* a grey format from colour frames: Rec.709 luminance (the working space is linear) */
-    for (size_t i = 0; i < count; i++) {
-      const float *p = pixels + 3 * i;
-      lin[i] = (float)(0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]);
-    }
+  const float *lin;
+  if (!s->mipmaps && ch == 1 && frame->channels == 1) lin = pixels;
+  else {
+    float *to;
+    if (s->mipmaps) to = s->base + (size_t)y0 * s->width * ch;
+    else if ((st = ktx2_room(s, count * ch, 1, err)) != DAYBAKE_OK) return st;
+    else to = s->tmp;
+    if (ch == 4) db_expand_rgba(pixels, count, frame->channels, to);
+    else if (frame->channels == 1) memcpy(to, pixels, count * sizeof(float));
+    else /* a grey format from colour frames: Rec.709 luminance (the working space is linear) */
+      for (size_t i = 0; i < count; i++) {
+        const float *p = pixels + 3 * i;
+        to[i] = (float)(0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]);
+      }
+    lin = to;
+  }
   if ((st = ktx2_put(s, 0, lin, count, err)) != DAYBAKE_OK) return st;
   s->next_row = y0 + rows == frame->height ? 0 : y0 + rows;
   if (s->next_row) return DAYBAKE_OK;

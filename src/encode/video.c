@@ -408,22 +408,40 @@ static daybake_status video_scale_rows(video_sink *v, const float *src, int y0, 
   return DAYBAKE_OK;
 }
 
-/* Quantises v->work into v->packed (interleaved, padded by repeating the last column and row). */
+/* Quantises v->work into v->packed (interleaved, padded by repeating the last column and row).
+ * A row at a time through the bulk quantisers, each picture value once: a grey picture's value
+ * then fills the three channels, and padding copies what is packed already. */
+#define VIDEO_PACK_CHUNK 256
 static void video_pack(video_sink *v) {
   int w = v->pic_w, h = v->pic_h, ew = v->enc_w, eh = v->enc_h, ch = v->channels;
   int out_ch = v->kind == VC_FFV1 ? ch : 3;
+  int u8 = v->src_fmt == AV_PIX_FMT_RGB24;
+  size_t elem = u8 ? 1 : 2, px_bytes = (size_t)out_ch * elem, row_bytes = (size_t)ew * px_bytes;
   for (int y = 0; y < eh; y++) {
-    const float *row = v->work + (size_t)(y < h ? y : h - 1) * (size_t)w * (size_t)ch;
-    size_t base = (size_t)y * (size_t)ew * (size_t)out_ch;
-    for (int x = 0; x < ew; x++) {
-      const float *px = row + (size_t)(x < w ? x : w - 1) * (size_t)ch;
-      for (int c = 0; c < out_ch; c++) {
-        float val = px[ch == 1 ? 0 : c];
-        size_t i = base + (size_t)x * (size_t)out_ch + (size_t)c;
-        if (v->src_fmt == AV_PIX_FMT_RGB24) ((uint8_t *)v->packed)[i] = db_quantize_u8_one(val);
-        else ((uint16_t *)v->packed)[i] = db_quantize_u16_one(val);
+    unsigned char *dst = (unsigned char *)v->packed + (size_t)y * row_bytes;
+    if (y >= h) {
+      memcpy(dst, dst - row_bytes, row_bytes);
+      continue;
+    }
+    const float *row = v->work + (size_t)y * (size_t)w * (size_t)ch;
+    if (ch == out_ch) {
+      if (u8) db_quantize_u8(row, (size_t)w * (size_t)ch, dst);
+      else db_quantize_u16(row, (size_t)w * (size_t)ch, (uint16_t *)(void *)dst);
+    } else { /* grey into RGB */
+      for (int x0 = 0; x0 < w; x0 += VIDEO_PACK_CHUNK) {
+        size_t n = (size_t)(w - x0 < VIDEO_PACK_CHUNK ? w - x0 : VIDEO_PACK_CHUNK);
+        if (u8) {
+          uint8_t q[VIDEO_PACK_CHUNK], *d = dst + (size_t)x0 * 3;
+          db_quantize_u8(row + x0, n, q);
+          for (size_t i = 0; i < n; i++) d[3 * i] = d[3 * i + 1] = d[3 * i + 2] = q[i];
+        } else {
+          uint16_t q[VIDEO_PACK_CHUNK], *d = (uint16_t *)(void *)dst + (size_t)x0 * 3;
+          db_quantize_u16(row + x0, n, q);
+          for (size_t i = 0; i < n; i++) d[3 * i] = d[3 * i + 1] = d[3 * i + 2] = q[i];
+        }
       }
     }
+    for (int x = w; x < ew; x++) memcpy(dst + (size_t)x * px_bytes, dst + (size_t)(w - 1) * px_bytes, px_bytes);
   }
 }
 

@@ -1,5 +1,6 @@
 /* Quantisation edge values: rounding, clamping, NaN, and binary16 rounding to nearest even. */
 #include <float.h>
+#include <math.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -7,6 +8,32 @@
 #include "test.h"
 
 static float bits_float(uint32_t x) { float f; memcpy(&f, &x, sizeof f); return f; }
+
+/* The definitions quantize.c computes faster (a cast for floor, a one-add path for normal halves):
+ * the bytes of every file must stay these. */
+static uint8_t ref_u8(float v) { return !(v > 0.0f) ? 0 : v >= 1.0f ? 255 : (uint8_t)floor((double)v * 255.0 + 0.5); }
+static uint16_t ref_u16(float v) {
+  return !(v > 0.0f) ? 0 : v >= 1.0f ? 65535 : (uint16_t)floor((double)v * 65535.0 + 0.5);
+}
+static uint16_t ref_half(float v) {
+  uint32_t x;
+  memcpy(&x, &v, sizeof x);
+  uint32_t sign = (x >> 16) & 0x8000u, exp = (x >> 23) & 0xffu, man = x & 0x7fffffu;
+  if (exp == 0xffu) return (uint16_t)(man ? sign | 0x7e00u | (man >> 13) : sign | 0x7c00u);
+  int e = (int)exp - 127 + 15;
+  if (e >= 31) return (uint16_t)(sign | 0x7c00u);
+  if (e <= 0) {
+    if (e < -10) return (uint16_t)sign;
+    uint32_t m = man | 0x800000u;
+    int shift = 14 - e;
+    uint32_t h = m >> shift, rem = m & ((1u << shift) - 1u), half = 1u << (shift - 1);
+    if (rem > half || (rem == half && (h & 1u))) h++;
+    return (uint16_t)(sign | h);
+  }
+  uint32_t h = ((uint32_t)e << 10) | (man >> 13), rem = man & 0x1fffu;
+  if (rem > 0x1000u || (rem == 0x1000u && (h & 1u))) h++;
+  return (uint16_t)(sign | h);
+}
 
 int main(void) {
   CHECK(db_quantize_u8_one(0.0f) == 0);
@@ -77,6 +104,32 @@ int main(void) {
   }
   CHECK_MSG(diff == 0, "%d floats convert unlike the compiler's _Float16", diff);
 #endif
+
+  /* Against the definitions: a sweep of every sign and exponent, every float of [0, 1] that is a
+   * multiple of 2^-16 apart, and the bulk calls the sinks use. (All 2^32 floats agreed when the
+   * fast paths were written; that run takes a minute.) */
+  int off8 = 0, off16 = 0, offh = 0;
+  for (uint64_t x = 0; x <= 0xffffffffu; x += 0x1011u) {
+    float f = bits_float((uint32_t)x);
+    off8 += db_quantize_u8_one(f) != ref_u8(f);
+    off16 += db_quantize_u16_one(f) != ref_u16(f);
+    offh += db_float_to_half(f) != ref_half(f);
+  }
+  enum { SWEEP = 65537 };
+  static float unit[SWEEP];
+  static uint8_t q8[SWEEP];
+  static uint16_t q16[SWEEP], qh[SWEEP];
+  for (int k = 0; k < SWEEP; k++) unit[k] = (float)k / 65536.0f;
+  db_quantize_u8(unit, SWEEP, q8);
+  db_quantize_u16(unit, SWEEP, q16);
+  db_quantize_half(unit, SWEEP, qh);
+  for (int k = 0; k < SWEEP; k++) {
+    off8 += q8[k] != ref_u8(unit[k]);
+    off16 += q16[k] != ref_u16(unit[k]);
+    offh += qh[k] != ref_half(unit[k]);
+  }
+  CHECK_MSG(off8 == 0 && off16 == 0 && offh == 0, "u8 %d, u16 %d, half %d values differ from the definitions", off8,
+            off16, offh);
 
   float grey[2] = {0.25f, 0.75f}, rgba[8];
   db_expand_rgba(grey, 2, 1, rgba);
