@@ -28,6 +28,12 @@ daybake_status trace_sky_view_threads(const daybake_heightmap *hm, daybake_edge 
 daybake_status trace_slope_threads(const daybake_heightmap *hm, daybake_normal_alg alg, daybake_edge edge,
                                    double azimuth_deg, double elevation_deg, int threads, float *out,
                                    daybake_error *err);
+/* trace_slope_threads with at most the vector kernel max_isa: 0 the widest this CPU runs, 1 SSE2,
+ * 2 AVX2; -1 no vectors, -2 every sample through the edge-mode definition. The bits are the same
+ * at every level (tests compare them). */
+daybake_status trace_slope_isa(const daybake_heightmap *hm, daybake_normal_alg alg, daybake_edge edge,
+                               double azimuth_deg, double elevation_deg, int threads, int max_isa, float *out,
+                               daybake_error *err);
 
 /* daybake_tracer_shadow on `threads` threads (0 = the calling thread's OpenMP default) instead of
  * the count the tracer was created with: a bake's frames traced at once each take their share. */

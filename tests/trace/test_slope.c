@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include "trace_scenes.h"
+#include "trace/trace_internal.h"
 
 static double expected_ndotl(double gx, double gz, double az, double el) {
   double a = az * M_PI / 180, e = el * M_PI / 180;
@@ -98,9 +99,48 @@ static void test_holes_edges(void) {
   scene_free(&bad);
 }
 
+/* The vector kernels and the row fast paths give the definition's bits (every sample through the
+ * edge-mode lookups): odd widths (lanes left over), holes inside, beside and on the edges, each
+ * algorithm and edge mode, suns from several sides and heights. */
+static void test_levels_agree(void) {
+  const int sizes[][2] = {{203, 17}, {37, 23}, {5, 9}, {3, 3}, {64, 2}, {9, 1}};
+  unsigned seed = 12345;
+  daybake_error err;
+  int differ = 0;
+  for (size_t z = 0; z < sizeof sizes / sizeof sizes[0]; z++) {
+    const int w = sizes[z][0], h = sizes[z][1];
+    daybake_heightmap hm = scene_new(w, h, 2.5, 3.0);
+    for (int k = 0; k < w * h; k++) {
+      seed = seed * 1103515245u + 12345u;
+      hm.h[k] = (float)(200.0 * sin(k * 0.37) + (seed >> 16) % 1000 * 0.05);
+      if ((seed >> 8) % 23 == 0) hm.h[k] = NAN;
+    }
+    scene_finish(&hm);
+    size_t n = (size_t)w * (size_t)h;
+    float *ref = malloc(n * sizeof *ref), *got = malloc(n * sizeof *got);
+    const double suns[][2] = {{135, 40}, {20, 5}, {270, 60}, {181, 88}};
+    for (int alg = 0; alg < 2; alg++)
+      for (int e = 0; e < 3; e++)
+        for (int q = 0; q < 4; q++) {
+          CHECK_OK(trace_slope_isa(&hm, (daybake_normal_alg)alg, (daybake_edge)e, suns[q][0], suns[q][1], 1, -2, ref,
+                                   &err), &err);
+          for (int level = -1; level <= 2; level++) {
+            CHECK_OK(trace_slope_isa(&hm, (daybake_normal_alg)alg, (daybake_edge)e, suns[q][0], suns[q][1], 2, level,
+                                     got, &err), &err);
+            differ += memcmp(ref, got, n * sizeof *got) != 0;
+          }
+        }
+    free(ref);
+    free(got);
+    scene_free(&hm);
+  }
+  CHECK_MSG(differ == 0, "%d slope runs differ from the definition", differ);
+}
+
 int main(void) {
   test_plane();
   test_horn_window();
   test_holes_edges();
+  test_levels_agree();
   return test_done();
 }
