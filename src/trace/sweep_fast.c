@@ -28,8 +28,9 @@
  * that is written out in transposed 4 x 4 blocks; y-major frames write their rows in place.
  * Parallel: threads own chunks of each line and wait only for their neighbours (sweep_sync.h:
  * a short spin, then asleep), which read only a few samples at each end of a chunk: a line is
- * handed over once those are final, before the chunk's other walks (sf_chunk_line); a thread that has slept over a millisecond in all takes the rest of
- * the frame over alone, so that other work on the machine costs one hand-over, not one per line.
+ * handed over once those are final, before the chunk's other walks (sf_chunk_line). A thread
+ * that has slept over a millisecond in all takes the rest of the frame over alone, so that other
+ * work on the machine costs one hand-over, not one per line.
  * Every sample depends only on the previous line, so the bytes do not depend on the threads.
  * Edges: clamp and wrap start the sweep beyond the sun-side edge (as sweep.c does) and map minor
  * indices through the edge mode, which is exact for both (beyond a clamped minor edge every ray
