@@ -225,13 +225,13 @@ int bench_bake(int argc, char **argv) {
            " target <= 1.25x\n", full.res.stats.wall_s, slowest > 0 ? (full.res.stats.wall_s - fixed) / slowest : 0.0,
            slowest_name, slowest, fixed);
     if (load == 0) {
-      /* No schedule finishes a CPU-bound bake faster than its CPU time spread over every core, so
-       * where that exceeds 1.25x the slowest stage the target cannot be met by overlap alone. */
+      /* No schedule finishes a CPU-bound bake faster than its CPU time spread over every core. The
+       * CPU time is the whole process's during the bake (set-up included), so the bound is for the
+       * whole bake's wall, not for its frames alone. */
       int cpus = usable_cpus();
       double floor_s = full.cpu_s / cpus;
-      printf("CPU bound: the whole bake used %.3f CPU-s (frames %.3f s of wall) on %d CPU(s): >= %.3f s of wall"
-             " for its frames, %.2fx the slowest stage\n", full.cpu_s, full.res.stats.pipeline_s, cpus, floor_s,
-             slowest > 0 ? floor_s / slowest : 0.0);
+      printf("CPU bound: the whole bake used %.3f CPU-s (set-up included) on %d CPU(s): >= %.3f s of wall"
+             " for the whole bake, which took %.3f s\n", full.cpu_s, cpus, floor_s, full.res.stats.wall_s);
     }
   }
   bench_load_stop();
