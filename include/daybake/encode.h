@@ -193,8 +193,8 @@ void daybake_checksum(const void *data, size_t size, char hex[33]);
 
 /* Decodes an image file (OpenImageIO) in its stored type and checksums its pixels. Only a regular
  * file is opened (never blocking on a FIFO or device), and only images of at most
- * DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT samples per subimage (an EXR: of at most 4 channels per part)
- * are decoded. */
+ * DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT samples per subimage (an EXR: of at most 4 channels per part;
+ * a TIFF: of at most 64 pages) are decoded. */
 daybake_status daybake_checksum_image_file(const char *path, char hex[33], daybake_error *err);
 
 typedef struct daybake_manifest daybake_manifest;

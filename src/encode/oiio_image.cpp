@@ -171,8 +171,15 @@ daybake_status read_images(const char *path, int fd, long long max_samples, db_i
   long long limit = max_samples > 0 ? max_samples : DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT;
   std::vector<unsigned char> buf;
   for (int sub = 0; in->seek_subimage(sub, 0); sub++) {
-    if (sub > 0 && !std::strcmp(in->format_name(), "tiff") &&
-        (ts = db_tiff_check_file("image", path, fd, sub, max_samples, err)) != DAYBAKE_OK)
+    const bool tiff = !std::strcmp(in->format_name(), "tiff");
+    // Each TIFF subimage is found by walking the directory chain from the start (libtiff, under
+    // both OIIO and the block check), so N pages cost N^2 directory reads: a 400 KB file of 4000
+    // one-sample pages took 94 s to checksum. daybake writes one page per TIFF frame.
+    if (tiff && sub >= DB_IMAGE_MAX_TIFF_SUBIMAGES)
+      return fail(err, DAYBAKE_E_FORMAT, std::string(path) + ": a TIFF of more than " +
+                                             std::to_string(DB_IMAGE_MAX_TIFF_SUBIMAGES) +
+                                             " subimages (pages); at most that many are read");
+    if (sub > 0 && tiff && (ts = db_tiff_check_file("image", path, fd, sub, max_samples, err)) != DAYBAKE_OK)
       return ts;
     const OIIO::ImageSpec &spec = in->spec();
     db_image im{};

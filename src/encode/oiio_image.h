@@ -55,7 +55,9 @@ daybake_status db_image_write_atomic(const char *path, const db_image *images, i
 typedef int (*db_image_visitor)(void *ctx, int subimage, const db_image *image);
 
 /* Reads every subimage of `path` in its stored type and hands it to `visit`; a subimage declaring
- * more than DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT samples is refused before any pixel is allocated. */
+ * more than DAYBAKE_MAX_IMAGE_SAMPLES_DEFAULT samples is refused before any pixel is allocated,
+ * and a TIFF of more than DB_IMAGE_MAX_TIFF_SUBIMAGES pages before its page past the limit. */
+#define DB_IMAGE_MAX_TIFF_SUBIMAGES 64
 daybake_status db_image_read(const char *path, db_image_visitor visit, void *ctx, daybake_error *err);
 /* The same from `fd`, already open on a regular file (db_open_regular): OIIO reads it through
  * /proc/self/fd, so the file checked is the file decoded; the reader is chosen by `path`'s

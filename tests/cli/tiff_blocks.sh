@@ -5,8 +5,8 @@
 # The uncut files still bake. Then TIFF frames: `daybake verify` and `daybake merge` refuse, naming
 # the file, a frame of a .tif image sequence replaced by the corpus TIFF or by one declaring 1 GiB of
 # float samples in deflate strips that all share one ~1 KB stream (which OpenImageIO would decode
-# whole), as the only or the second subimage; merge then writes nothing. (The library side, every
-# layout: tests/terrain/test_tiff_blocks.c.)
+# whole), as the only or the second subimage, or by one of 20000 pages; merge then writes nothing.
+# (The library side, every layout: tests/terrain/test_tiff_blocks.c.)
 source "$(dirname "$0")/common.sh"
 command -v gdal_translate >/dev/null || skip "gdal_translate not found (Debian gdal-bin)"
 t=$(scratch tiff_blocks)
@@ -92,6 +92,24 @@ for f in "$corpus" "$t/shared_one.tif" "$t/shared_two.tif"; do
   cp "$t/good.tif" "$t/v/frames/f_01.tif"
 done
 grep -q "subimage 1 of image" "$t/out.txt" || fail "the second subimage is not named: $(cat "$t/out.txt")"
+# 20000 one-sample pages (2 MB): each page is found by walking the directory chain from the start,
+# so reading them all took minutes (4000 pages: 94 s); past 64 pages the frame is refused.
+py "$t/pages.tif" <<'PY'
+import struct, sys
+n, size = 20000, 2 + 8 * 12 + 4
+buf = bytearray(b"II*\0" + struct.pack("<I", 16) + b"\x80" * 8)
+for i in range(n):
+    at = 16 + i * size
+    tags = [(256, 3, 1), (257, 3, 1), (258, 3, 8), (259, 3, 1), (262, 3, 1), (273, 4, 8), (278, 3, 1), (279, 4, 1)]
+    buf += struct.pack("<H", len(tags)) + b"".join(struct.pack("<HHII", t, ty, 1, v) for t, ty, v in tags)
+    buf += struct.pack("<I", at + size if i + 1 < n else 0)
+open(sys.argv[1], "wb").write(buf)
+PY
+cp "$t/pages.tif" "$t/v/frames/f_01.tif"
+run timeout 30 "$DAYBAKE_BIN" verify "$t/v/manifest.json"
+[ "$rc" = 1 ] && grep -qF "$t/v/frames/f_01.tif" "$t/out.txt" && grep -q "more than 64 subimages" "$t/out.txt" ||
+  fail "verify of a TIFF frame of 20000 pages: rc $rc, $(cat "$t/out.txt" "$t/err.txt")"
+cp "$t/good.tif" "$t/v/frames/f_01.tif"
 "$DAYBAKE_BIN" plan "${seq[@]}" --ranges 2 --out "$t/m" >/dev/null 2>&1
 bash "$t/m/jobs.txt"
 part=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["jobs"][1]["out"])' "$t/m/plan.json")
@@ -102,4 +120,4 @@ run timeout 30 "$DAYBAKE_BIN" merge "$t/m"
   fail "merge of a part with a hostile TIFF frame: rc $rc, $(cat "$t/err.txt")"
 [ ! -e "$t/m/manifest.json" ] && [ ! -e "$t/m/frames" ] || fail "a refused merge wrote $(ls "$t/m")"
 echo "ok: the corpus TIFF and cut TIFFs refused by shade and bake (whole and tiled), the uncut ones baked;"\
-  "hostile TIFF frames refused by verify and merge"
+  "hostile TIFF frames (blocks, 20000 pages) refused by verify and merge"
